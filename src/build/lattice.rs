@@ -1,0 +1,188 @@
+//! Simple cubic lattice sites carved into shapes, and the nearest-neighbour bonds.
+
+use serde::{Deserialize, Serialize};
+
+/// A body's shape. Sizes count lattice spacings `r_eq` (or sites, where said); the
+/// lattice axes are the scene axes and plates lie in the x–y plane (normal along z).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum Shape {
+    /// A rectangular block of `nx × ny × nz` sites.
+    Block { nx: u32, ny: u32, nz: u32 },
+    /// A square slab `width × width` sites across and `layers` sites thick.
+    Slab { width: u32, layers: u32 },
+    /// A round plate `layers` sites thick: the sites within `diameter / 2` spacings of its
+    /// axis.
+    Disc { diameter: f64, layers: u32 },
+    /// The sites within `diameter / 2` spacings of the centre.
+    Sphere { diameter: f64 },
+    /// A cylinder along z: a disc cross-section of `diameter` spacings, `length` sites.
+    Cylinder { diameter: f64, length: u32 },
+    /// Explicit particles: `positions` (σ, relative to the body's centre), optional
+    /// per-particle `velocities` (σ/τ, added to the bulk velocity) and explicit `bonds`
+    /// (0-based pairs of indices into `positions`; none when absent).
+    Points {
+        positions: Vec<[f64; 3]>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        velocities: Option<Vec<[f64; 3]>>,
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        bonds: Vec<[u32; 2]>,
+    },
+}
+
+/// The particles of one body, relative to its centre, with its bonds (0-based local
+/// indices, owner first) and any per-particle velocities.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Sites {
+    pub offsets: Vec<[f64; 3]>,
+    pub bonds: Vec<[u32; 2]>,
+    pub velocities: Option<Vec<[f64; 3]>>,
+}
+
+impl Shape {
+    /// Particle count from the shape's volume, without building it: for refusing sizes
+    /// that cannot fit in memory before allocating anything.
+    pub fn estimated_count(&self) -> f64 {
+        use std::f64::consts::PI;
+        match self {
+            Shape::Block { nx, ny, nz } => *nx as f64 * *ny as f64 * *nz as f64,
+            Shape::Slab { width, layers } => (*width as f64).powi(2) * *layers as f64,
+            Shape::Disc { diameter, layers } => {
+                PI / 4.0 * (diameter + 1.0).powi(2) * *layers as f64
+            }
+            Shape::Sphere { diameter } => PI / 6.0 * (diameter + 1.0).powi(3),
+            Shape::Cylinder { diameter, length } => {
+                PI / 4.0 * (diameter + 1.0).powi(2) * *length as f64
+            }
+            Shape::Points { positions, .. } => positions.len() as f64,
+        }
+    }
+
+    /// The sites of this shape for lattice spacing `a` (σ). Lattice shapes are centred on
+    /// the origin; sites are numbered x fastest, then y, then z, and each site owns its
+    /// bonds to its +x, +y and +z neighbours.
+    pub fn sites(&self, a: f64) -> Sites {
+        match self {
+            Shape::Block { nx, ny, nz } => grid(a, [*nx, *ny, *nz], |_, _, _| true),
+            Shape::Slab { width, layers } => grid(a, [*width, *width, *layers], |_, _, _| true),
+            Shape::Disc { diameter, layers } => {
+                let n = diameter.floor() as u32 + 1;
+                let r2 = 0.25 * diameter * diameter * (1.0 + 1e-12);
+                grid(a, [n, n, *layers], |x, y, _| x * x + y * y <= r2)
+            }
+            Shape::Sphere { diameter } => {
+                let n = diameter.floor() as u32 + 1;
+                let r2 = 0.25 * diameter * diameter * (1.0 + 1e-12);
+                grid(a, [n, n, n], |x, y, z| x * x + y * y + z * z <= r2)
+            }
+            Shape::Cylinder { diameter, length } => {
+                let n = diameter.floor() as u32 + 1;
+                let r2 = 0.25 * diameter * diameter * (1.0 + 1e-12);
+                grid(a, [n, n, *length], |x, y, _| x * x + y * y <= r2)
+            }
+            Shape::Points {
+                positions,
+                velocities,
+                bonds,
+            } => Sites {
+                offsets: positions.clone(),
+                bonds: bonds.clone(),
+                velocities: velocities.clone(),
+            },
+        }
+    }
+}
+
+/// Sites of an `n[0] × n[1] × n[2]` grid centred on the origin, kept where `inside`
+/// (called with coordinates in lattice spacings) holds, with nearest-neighbour bonds.
+fn grid(a: f64, n: [u32; 3], inside: impl Fn(f64, f64, f64) -> bool) -> Sites {
+    let [nx, ny, nz] = n.map(|v| v as usize);
+    let centre = n.map(|v| (v as f64 - 1.0) / 2.0);
+    let mut index = vec![u32::MAX; nx * ny * nz];
+    let mut offsets = Vec::new();
+    let cell = |i: usize, j: usize, k: usize| (k * ny + j) * nx + i;
+    for k in 0..nz {
+        for j in 0..ny {
+            for i in 0..nx {
+                let (x, y, z) = (
+                    i as f64 - centre[0],
+                    j as f64 - centre[1],
+                    k as f64 - centre[2],
+                );
+                if inside(x, y, z) {
+                    index[cell(i, j, k)] = offsets.len() as u32;
+                    offsets.push([x * a, y * a, z * a]);
+                }
+            }
+        }
+    }
+    let mut bonds = Vec::with_capacity(3 * offsets.len());
+    for k in 0..nz {
+        for j in 0..ny {
+            for i in 0..nx {
+                let me = index[cell(i, j, k)];
+                if me == u32::MAX {
+                    continue;
+                }
+                let ahead = [
+                    (i + 1 < nx, i + 1, j, k),
+                    (j + 1 < ny, i, j + 1, k),
+                    (k + 1 < nz, i, j, k + 1),
+                ];
+                for (ok, ii, jj, kk) in ahead {
+                    if ok && index[cell(ii, jj, kk)] != u32::MAX {
+                        bonds.push([me, index[cell(ii, jj, kk)]]);
+                    }
+                }
+            }
+        }
+    }
+    Sites {
+        offsets,
+        bonds,
+        velocities: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn block_counts_sites_and_bonds() {
+        let s = Shape::Block {
+            nx: 3,
+            ny: 4,
+            nz: 5,
+        }
+        .sites(1.0);
+        assert_eq!(s.offsets.len(), 60);
+        // bonds along x: 2·4·5, y: 3·3·5, z: 3·4·4
+        assert_eq!(s.bonds.len(), 40 + 45 + 48);
+        assert!(s.bonds.iter().all(|&[i, j]| i < j));
+    }
+
+    #[test]
+    fn sphere_is_symmetric_and_bonds_are_nearest_neighbours() {
+        let a = 1.122462048309373;
+        let s = Shape::Sphere { diameter: 6.0 }.sites(a);
+        let c: [f64; 3] = s.offsets.iter().fold([0.0; 3], |acc, p| {
+            [acc[0] + p[0], acc[1] + p[1], acc[2] + p[2]]
+        });
+        assert!(c.iter().all(|v| v.abs() < 1e-9));
+        for &[i, j] in &s.bonds {
+            let (p, q) = (s.offsets[i as usize], s.offsets[j as usize]);
+            let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+            assert!((d - a).abs() < 1e-12);
+        }
+        // interior sites have six bonds
+        let mut deg = vec![0; s.offsets.len()];
+        for &[i, j] in &s.bonds {
+            deg[i as usize] += 1;
+            deg[j as usize] += 1;
+        }
+        assert_eq!(*deg.iter().max().unwrap(), 6);
+        let est = Shape::Sphere { diameter: 6.0 }.estimated_count();
+        assert!((s.offsets.len() as f64 - est).abs() / est < 0.4);
+    }
+}

@@ -1,0 +1,7 @@
+//! Building the initial state: lattice shapes, bonds, and velocity seeding.
+
+mod lattice;
+mod velocity;
+
+pub use lattice::{Shape, Sites};
+pub use velocity::seed_velocities;

@@ -1,0 +1,72 @@
+//! Force evaluation: the contact pair loop over the neighbour list and the bond loop.
+//!
+//! One convention throughout (LAMMPS's): for a pair `(i, j)` with `d = x_i − x_j` and
+//! `rsq = d·d`, the loop computes `fpair = F(r)/r` and applies `+fpair·d` to `i` and
+//! `−fpair·d` to `j`. Positive `fpair` pushes the pair apart.
+
+use nalgebra::Vector3;
+
+use crate::model::{bond_rsq, Bond, BondPair, Contact};
+use crate::neighbor::NeighborList;
+
+/// Potential energy by term (ε), tallied when asked for.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Potential {
+    pub contact: f64,
+    pub bond: f64,
+}
+
+/// Contact forces over the neighbour list, added into `force`; the contact energy when
+/// `tally`.
+pub fn contact_forces(
+    contact: &Contact,
+    nl: &NeighborList,
+    pos: &[Vector3<f64>],
+    force: &mut [Vector3<f64>],
+    tally: bool,
+) -> f64 {
+    let cutsq = contact.cutoff_sq();
+    let mut energy = 0.0;
+    for i in 0..pos.len() {
+        let xi = pos[i];
+        let mut fi = Vector3::zeros();
+        for &j in nl.partners(i) {
+            let j = j as usize;
+            let d = xi - pos[j];
+            let rsq = d.x * d.x + d.y * d.y + d.z * d.z;
+            if rsq < cutsq {
+                let fpair = contact.force_over_r(rsq);
+                fi += d * fpair;
+                force[j] -= d * fpair;
+                if tally {
+                    energy += contact.energy_sq(rsq);
+                }
+            }
+        }
+        force[i] += fi;
+    }
+    energy
+}
+
+/// Bond forces (stretched bonds only), added into `force`; the bond energy when `tally`.
+pub fn bond_forces(
+    bond: &Bond,
+    bonds: &[BondPair],
+    pos: &[Vector3<f64>],
+    force: &mut [Vector3<f64>],
+    tally: bool,
+) -> f64 {
+    let mut energy = 0.0;
+    for &b in bonds {
+        let (d, rsq) = bond_rsq(pos, b);
+        if bond.is_stretched(rsq) {
+            let fbond = bond.force_over_r(rsq);
+            force[b.i as usize] += d * fbond;
+            force[b.j as usize] -= d * fbond;
+            if tally {
+                energy += bond.energy(rsq.sqrt());
+            }
+        }
+    }
+    energy
+}

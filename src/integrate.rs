@@ -1,0 +1,189 @@
+//! The time step: velocity Verlet in LAMMPS's stage order.
+
+use nalgebra::Vector3;
+
+use crate::forces::{bond_forces, contact_forces, Potential};
+use crate::model::{bond_rsq, Bond, BreakRule, Contact, Material, Nominations};
+use crate::neighbor::NeighborList;
+use crate::system::{BrokenBond, System};
+
+/// Bond failure settings: bonds longer than `r_cut` (σ) break under `rule`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Breaking {
+    pub r_cut: f64,
+    pub rule: BreakRule,
+}
+
+/// The state and everything one step needs. The engine does only the work the scene
+/// asks for: without bonds there is no bond loop, without breaking no break check.
+#[derive(Debug, Clone)]
+pub struct Engine {
+    pub sys: System,
+    pub nl: NeighborList,
+    contact: Contact,
+    bond: Option<Bond>,
+    breaking: Option<Breaking>,
+    /// Time step (τ).
+    pub dt: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// Potential energy of the last force evaluation that tallied it, and its step.
+    pub potential: Potential,
+    pub potential_step: u64,
+    nominations: Nominations,
+    candidates: Vec<(u32, f64)>,
+    breaking_now: Vec<u32>,
+}
+
+impl Engine {
+    /// An engine at step 0: neighbour list built and forces (with energies) evaluated.
+    pub fn new(
+        sys: System,
+        material: &Material,
+        breaking: Option<Breaking>,
+        dt: f64,
+        skin: f64,
+    ) -> Self {
+        let contact = material.contact();
+        let bond = (!sys.bonds.is_empty() && material.kappa > 0.0).then(|| material.bond());
+        let breaking = if bond.is_some() { breaking } else { None };
+        let mut engine = Engine {
+            sys,
+            nl: NeighborList::new(contact.cutoff(), skin),
+            contact,
+            bond,
+            breaking,
+            dt,
+            step: 0,
+            potential: Potential::default(),
+            potential_step: 0,
+            nominations: Nominations::default(),
+            candidates: Vec::new(),
+            breaking_now: Vec::new(),
+        };
+        engine.nl.build(&engine.sys.pos);
+        engine.compute_forces(true);
+        engine
+    }
+
+    /// One velocity-Verlet step, stage by stage as LAMMPS's `Verlet::run` orders them:
+    /// 1. half kick `v += ½ dt F/m`; 2. drift `x += dt v`; 3. break check on the new
+    /// positions; 4. neighbour rebuild if needed; 5. forces at the new positions (broken
+    /// bonds already gone); 6. half kick. Energies are tallied when `tally`. Returns the
+    /// number of bonds broken at this step.
+    pub fn step(&mut self, tally: bool) -> usize {
+        let dtfm = 0.5 * self.dt / self.sys.mass;
+        let dt = self.dt;
+        for ((x, v), f) in self
+            .sys
+            .pos
+            .iter_mut()
+            .zip(self.sys.vel.iter_mut())
+            .zip(&self.sys.force)
+        {
+            *v += f * dtfm;
+            *x += *v * dt;
+        }
+        self.step += 1;
+        let breaks = self.break_bonds();
+        if self.nl.needs_rebuild(&self.sys.pos) {
+            self.nl.build(&self.sys.pos);
+        }
+        self.compute_forces(tally);
+        for (v, f) in self.sys.vel.iter_mut().zip(&self.sys.force) {
+            *v += f * dtfm;
+        }
+        breaks
+    }
+
+    /// Stage 3: remove the bonds the rule breaks, booking each one's energy `φ_b(r)` at its
+    /// current length into the broken-bond ledger.
+    fn break_bonds(&mut self) -> usize {
+        let (Some(breaking), Some(bond)) = (self.breaking, self.bond) else {
+            return 0;
+        };
+        let cutsq = breaking.r_cut * breaking.r_cut;
+        self.candidates.clear();
+        for (k, &b) in self.sys.bonds.iter().enumerate() {
+            let (_, rsq) = bond_rsq(&self.sys.pos, b);
+            if rsq > cutsq {
+                self.candidates.push((k as u32, rsq));
+            }
+        }
+        if self.candidates.is_empty() {
+            return 0;
+        }
+        breaking.rule.select(
+            &self.sys.bonds,
+            &self.candidates,
+            self.sys.len(),
+            &mut self.nominations,
+            &mut self.breaking_now,
+        );
+        for &k in &self.breaking_now {
+            let b = self.sys.bonds[k as usize];
+            let (_, rsq) = bond_rsq(&self.sys.pos, b);
+            let length = rsq.sqrt();
+            self.sys.broken.push(BrokenBond {
+                bond: b,
+                step: self.step,
+                length,
+                energy: bond.energy(length),
+            });
+        }
+        let mut next = self.breaking_now.iter().peekable();
+        let mut k = 0u32;
+        self.sys.bonds.retain(|_| {
+            let gone = next.next_if_eq(&&k).is_some();
+            k += 1;
+            !gone
+        });
+        self.breaking_now.len()
+    }
+
+    /// Stage 5: forces at the current positions, energies when `tally`.
+    fn compute_forces(&mut self, tally: bool) {
+        let sys = &mut self.sys;
+        sys.force.iter_mut().for_each(|f| *f = Vector3::zeros());
+        let contact = contact_forces(&self.contact, &self.nl, &sys.pos, &mut sys.force, tally);
+        let bond = match self.bond {
+            Some(bond) => bond_forces(&bond, &sys.bonds, &sys.pos, &mut sys.force, tally),
+            None => 0.0,
+        };
+        if tally {
+            self.potential = Potential { contact, bond };
+            self.potential_step = self.step;
+        }
+    }
+
+    /// The contact term in use.
+    pub fn contact(&self) -> &Contact {
+        &self.contact
+    }
+
+    /// The bond term, when the scene has bonds.
+    pub fn bond(&self) -> Option<&Bond> {
+        self.bond.as_ref()
+    }
+
+    /// The breaking settings, when bonds can break.
+    pub fn breaking(&self) -> Option<Breaking> {
+        self.breaking
+    }
+
+    /// First particle (0-based) with a non-finite position, velocity or force, and which.
+    pub fn first_non_finite(&self) -> Option<(usize, &'static str)> {
+        let s = &self.sys;
+        (0..s.len()).find_map(|i| {
+            if !s.pos[i].iter().all(|v| v.is_finite()) {
+                Some((i, "position"))
+            } else if !s.vel[i].iter().all(|v| v.is_finite()) {
+                Some((i, "velocity"))
+            } else if !s.force[i].iter().all(|v| v.is_finite()) {
+                Some((i, "force"))
+            } else {
+                None
+            }
+        })
+    }
+}

@@ -1,0 +1,49 @@
+//! The thermo table: one tab-separated row of the ledger every N steps.
+
+use std::io::Write;
+
+use super::float;
+use crate::ledger::Ledger;
+
+/// Column names of the thermo table, in order. Energies in ε, time in τ, momentum in
+/// m σ/τ; `rel_error` is `|E − E₀| / |E₀|` of the ledger total.
+pub const COLUMNS: [&str; 13] = [
+    "step",
+    "time",
+    "kinetic",
+    "contact",
+    "bond",
+    "broken",
+    "total",
+    "rel_error",
+    "px",
+    "py",
+    "pz",
+    "bonds",
+    "breaks",
+];
+
+/// Write the header row.
+pub fn write_header(w: &mut impl Write) -> std::io::Result<()> {
+    writeln!(w, "{}", COLUMNS.join("\t"))
+}
+
+/// Write one row for `l`, with its error relative to `first`.
+pub fn write_row(w: &mut impl Write, l: &Ledger, first: &Ledger) -> std::io::Result<()> {
+    let cells = [
+        l.step.to_string(),
+        float(l.time),
+        float(l.kinetic),
+        float(l.contact),
+        float(l.bond),
+        float(l.broken),
+        float(l.total),
+        float(l.relative_error(first)),
+        float(l.momentum[0]),
+        float(l.momentum[1]),
+        float(l.momentum[2]),
+        l.bonds.to_string(),
+        l.breaks.to_string(),
+    ];
+    writeln!(w, "{}", cells.join("\t"))
+}

@@ -1,0 +1,31 @@
+//! # hvi-dem — a reference Discrete Element model of hypervelocity impact
+//!
+//! Mono-disperse spheres of diameter σ and mass m sit on a simple cubic lattice of
+//! spacing `r_eq = 2^(1/6) σ`. Two terms act:
+//!
+//! - **Contact**, every pair: `φ_c(r) = 4ε[(σ/r)^12 − (σ/r)^6] + ε` for `r < r_eq`, else 0
+//!   — a repulsive Lennard-Jones cut and shifted at its minimum ([`model::Contact`]).
+//! - **Bond**, nearest lattice neighbours of one body: `φ_b(r) = ½κ(r − r_eq)²` for
+//!   `r > r_eq`, else 0 — one-sided, cohesion only ([`model::Bond`]).
+//!
+//! A bond stretched beyond `r_cut` breaks for good ([`model::BreakRule`]); the pair keeps
+//! its contact term. Velocity Verlet, no damping, in LAMMPS's stage order
+//! ([`integrate::Engine::step`]). The energy ledger ([`ledger::Ledger`]) counts kinetic,
+//! contact and bond energy plus the energy each bond carried off when it broke; its total
+//! is conserved to the integrator's O(dt²).
+//!
+//! Units are reduced (σ, ε, m, τ = σ·sqrt(m/ε)). Data flows one way:
+//! scene → build → state → step (repeat) → ledger → output.
+
+pub mod build;
+pub mod error;
+pub mod forces;
+pub mod integrate;
+pub mod io;
+pub mod ledger;
+pub mod model;
+pub mod neighbor;
+pub mod run;
+pub mod scene;
+pub mod stability;
+pub mod system;

@@ -1,0 +1,160 @@
+//! `hvi-dem`: run, inspect and cross-check scenes of the hypervelocity-impact DEM.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use hvi_dem::error::Error;
+use hvi_dem::run::{run, RunOptions};
+use hvi_dem::scene::{Scene, DEFAULT_SCENE};
+use hvi_dem::stability::{fastest_relative_speed, stability};
+
+#[derive(Parser)]
+#[command(
+    name = "hvi-dem",
+    version,
+    about = "Reference DEM of hypervelocity impact (reduced LJ units)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scene (the embedded default when none is given).
+    Run {
+        /// Scene file (TOML).
+        scene: Option<PathBuf>,
+        /// Output folder [default: out/NAME].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Replace the output folder if it exists.
+        #[arg(long)]
+        force: bool,
+        /// Run even when dt is above the hard stability bound.
+        #[arg(long)]
+        force_dt: bool,
+    },
+    /// Print a scene to edit.
+    Scene {
+        /// The embedded default scene.
+        #[arg(long)]
+        default: bool,
+    },
+    /// Validate a scene and print its size, memory estimate and dt bounds.
+    Check {
+        /// Scene file (TOML).
+        scene: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match dispatch(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+fn dispatch(command: Command) -> Result<(), Error> {
+    match command {
+        Command::Run {
+            scene,
+            out,
+            force,
+            force_dt,
+        } => {
+            let scene = load(scene.as_deref())?;
+            let out = out.unwrap_or_else(|| Path::new("out").join(&scene.name));
+            let opts = RunOptions {
+                overwrite: force,
+                force_dt,
+                progress: std::io::stderr().is_terminal(),
+            };
+            let s = run(&scene, &out, &opts)?;
+            println!(
+                "scene {}: {} particles, {} bonds, {} steps of dt = {}",
+                s.scene, s.particles, s.bonds_initial, s.steps, s.dt
+            );
+            println!("bonds broken: {} ({} left)", s.bonds_broken, s.bonds_final);
+            println!(
+                "relative ledger error: final {:.3e}, max {:.3e}",
+                s.last.relative_error(&s.initial),
+                s.max_relative_ledger_error
+            );
+            println!(
+                "wall time {:.2} s, {:.3e} atom-steps/s; output in {}",
+                s.wall_seconds,
+                s.atom_steps_per_second,
+                out.display()
+            );
+            Ok(())
+        }
+        Command::Scene { default } => {
+            if !default {
+                return Err(Error::Input(
+                    "scene: say which scene to print: --default".into(),
+                ));
+            }
+            print!("{DEFAULT_SCENE}");
+            Ok(())
+        }
+        Command::Check { scene } => {
+            let scene = Scene::load(&scene)?;
+            let sys = scene.build()?;
+            let st = stability(&scene.material, fastest_relative_speed(&sys.vel));
+            let dt = scene.run.dt;
+            println!(
+                "scene {}: {} particles, {} bonds, {} bodies",
+                scene.name,
+                sys.len(),
+                sys.bonds.len(),
+                scene.bodies.len()
+            );
+            for (k, name) in sys.body_names.iter().enumerate() {
+                let n = sys.body.iter().filter(|&&b| b as usize == k).count();
+                println!("  body[{k}] {name}: {n} particles");
+            }
+            println!("memory estimate: {:.1} MB", sys.len() as f64 * 600.0 / 1e6);
+            println!(
+                "stability: v_rel = {:.4} σ/τ, r_min = {:.4} σ, ω_bond = {:.3}, ω_contact = {:.3} (1/τ)",
+                st.v_rel, st.r_min, st.omega_bond, st.omega_contact
+            );
+            println!(
+                "dt = {dt}: hard bound {:.4e}, accuracy bound {:.4e} ({})",
+                st.dt_hard,
+                st.dt_accurate,
+                verdict(dt, &st)
+            );
+            println!(
+                "steps: {} (simulated time {} τ)",
+                scene.steps(),
+                scene.steps() as f64 * dt
+            );
+            Ok(())
+        }
+    }
+}
+
+fn verdict(dt: f64, st: &hvi_dem::stability::Stability) -> &'static str {
+    if dt > st.dt_hard {
+        "UNSTABLE: run refuses it"
+    } else if dt > st.dt_accurate {
+        "stable, above the accuracy bound"
+    } else {
+        "ok"
+    }
+}
+
+fn load(path: Option<&Path>) -> Result<Scene, Error> {
+    match path {
+        Some(p) => Scene::load(p),
+        None => Ok(Scene::default_scene()),
+    }
+}

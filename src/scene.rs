@@ -1,0 +1,507 @@
+//! The scene file: TOML schema, validation, building the initial state, and the embedded
+//! default scene.
+//!
+//! Units are reduced Lennard-Jones units throughout: lengths in σ, energies in ε, masses
+//! in m, time in τ = σ·sqrt(m/ε), velocities in σ/τ, temperatures in ε/k_B. Shape sizes
+//! count lattice spacings `r_eq = 2^(1/6) σ`.
+
+use std::path::Path;
+
+use nalgebra::Vector3;
+use rand::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use serde::{Deserialize, Serialize};
+
+use crate::build::{seed_velocities, Shape};
+use crate::error::Error;
+use crate::integrate::Breaking;
+use crate::model::{BondPair, BreakRule, Material};
+use crate::neighbor::NeighborList;
+use crate::system::System;
+
+/// The embedded default scene: a sphere striking a plate at t/D ≈ 0.41.
+pub const DEFAULT_SCENE: &str = include_str!("../scenes/default.toml");
+
+/// A whole scene as read from TOML. Sections a scene does not need are absent.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Name, used for the default output folder `out/NAME`.
+    pub name: String,
+    /// Seed of the Xoshiro256++ generator that draws thermal velocities. Default 0.
+    #[serde(default)]
+    pub seed: u64,
+    /// Material parameters (defaults: ε = σ = m = 1, κ = 100).
+    #[serde(default)]
+    pub material: Material,
+    /// Bond failure; absent means bonds never break (and no break check runs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub breaking: Option<BreakingSpec>,
+    /// Time stepping and output schedule.
+    pub run: RunSpec,
+    /// The bodies, in build order (particle ids 1..N follow it).
+    #[serde(rename = "body", default)]
+    pub bodies: Vec<Body>,
+}
+
+/// `[breaking]`: bonds longer than `r_cut` break under `rule`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BreakingSpec {
+    /// Failure length r_cut (σ), > r_eq.
+    pub r_cut: f64,
+    /// `"lammps"` (default; LAMMPS fix bond/break) or `"all"`.
+    #[serde(default)]
+    pub rule: BreakRule,
+}
+
+/// `[run]`: time step, duration and output intervals.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// Time step (τ), > 0.
+    pub dt: f64,
+    /// Number of steps; give this or `end_time`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steps: Option<u64>,
+    /// Simulated time to reach (τ); `steps = round(end_time / dt)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_time: Option<f64>,
+    /// Thermo row every this many steps (and at the first and last step). Default 100.
+    #[serde(default = "default_thermo_every")]
+    pub thermo_every: u64,
+    /// Dump frame every this many steps (steps that are multiples of it, 0 included);
+    /// 0 writes no dump. Default 0.
+    #[serde(default)]
+    pub dump_every: u64,
+    /// Neighbour-list skin (σ), > 0. Default 0.3, as LAMMPS `neighbor 0.3 bin`.
+    #[serde(default = "default_skin")]
+    pub skin: f64,
+}
+
+fn default_thermo_every() -> u64 {
+    100
+}
+
+fn default_skin() -> f64 {
+    0.3
+}
+
+/// `[[body]]`: one body of the scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    /// Name, for messages and the summary.
+    pub name: String,
+    /// Shape and size; see [`Shape`].
+    pub shape: Shape,
+    /// Position of the body's centre (σ).
+    #[serde(default)]
+    pub center: [f64; 3],
+    /// Bulk velocity (σ/τ). Default 0.
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    /// Temperature of the Maxwell–Boltzmann thermal velocities (ε/k_B), ≥ 0. Default 0.
+    #[serde(default)]
+    pub temperature: f64,
+}
+
+impl Scene {
+    /// Parse and validate a scene from TOML text; `origin` names it in errors.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Scene, Error> {
+        let scene: Scene = toml::from_str(text).map_err(|e| {
+            let line = e
+                .span()
+                .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+            let msg = e.message().replace('\n', " ");
+            match line {
+                Some(l) => Error::Input(format!("{origin}:{l}: {msg}")),
+                None => Error::Input(format!("{origin}: {msg}")),
+            }
+        })?;
+        scene
+            .validate()
+            .map_err(|e| Error::Input(format!("{origin}: {e}")))?;
+        Ok(scene)
+    }
+
+    /// Read, parse and validate a scene file.
+    pub fn load(path: &Path) -> Result<Scene, Error> {
+        let shown = path.display().to_string();
+        if path.is_dir() {
+            return Err(Error::Input(format!(
+                "{shown}: is a folder; give a scene file (.toml)"
+            )));
+        }
+        let bytes =
+            std::fs::read(path).map_err(|e| Error::Input(format!("{shown}: cannot read: {e}")))?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            Error::Input(format!(
+                "{shown}: not UTF-8 text (bad byte at offset {}); save the scene as UTF-8",
+                e.utf8_error().valid_up_to()
+            ))
+        })?;
+        Scene::from_toml(&text, &shown)
+    }
+
+    /// The embedded default scene.
+    pub fn default_scene() -> Scene {
+        Scene::from_toml(DEFAULT_SCENE, "default scene")
+            .expect("the embedded default scene is valid")
+    }
+
+    /// Number of steps the run takes.
+    pub fn steps(&self) -> u64 {
+        match (self.run.steps, self.run.end_time) {
+            (Some(n), _) => n,
+            (None, Some(t)) => (t / self.run.dt).round() as u64,
+            (None, None) => 0,
+        }
+    }
+
+    /// Breaking settings, when the scene has them.
+    pub fn breaking(&self) -> Option<Breaking> {
+        self.breaking.map(|b| Breaking {
+            r_cut: b.r_cut,
+            rule: b.rule,
+        })
+    }
+
+    /// Check every field; the error names the first bad one and what is allowed.
+    pub fn validate(&self) -> Result<(), Error> {
+        let m = &self.material;
+        if self.name.trim().is_empty() || self.name.contains(['/', '\\']) {
+            return Err(Error::field(
+                "name",
+                "must be a non-empty name without slashes (it names the output folder)",
+            ));
+        }
+        positive("material.epsilon", m.epsilon)?;
+        positive("material.sigma", m.sigma)?;
+        positive("material.mass", m.mass)?;
+        finite("material.kappa", m.kappa)?;
+        if m.kappa < 0.0 {
+            return Err(Error::field(
+                "material.kappa",
+                format!("= {}: must be ≥ 0 (0 means no bonds)", m.kappa),
+            ));
+        }
+        if let Some(b) = &self.breaking {
+            finite("breaking.r_cut", b.r_cut)?;
+            if b.r_cut <= m.r_eq() {
+                return Err(Error::field(
+                    "breaking.r_cut",
+                    format!(
+                        "= {}: must be > r_eq = 2^(1/6)·σ = {} (bonds are born at r_eq)",
+                        b.r_cut,
+                        m.r_eq()
+                    ),
+                ));
+            }
+        }
+        let r = &self.run;
+        positive("run.dt", r.dt)?;
+        positive("run.skin", r.skin)?;
+        match (r.steps, r.end_time) {
+            (Some(_), Some(_)) => {
+                return Err(Error::field(
+                    "run",
+                    "give either steps or end_time, not both",
+                ))
+            }
+            (None, None) => {
+                return Err(Error::field(
+                    "run",
+                    "missing steps (or end_time): how long to run",
+                ))
+            }
+            (None, Some(t)) => positive("run.end_time", t)?,
+            (Some(_), None) => {}
+        }
+        if r.thermo_every == 0 {
+            return Err(Error::field(
+                "run.thermo_every",
+                "= 0: must be ≥ 1 (steps between thermo rows)",
+            ));
+        }
+        if self.steps() > 1_000_000_000_000 {
+            return Err(Error::field(
+                "run.steps",
+                format!("= {}: must be ≤ 1e12", self.steps()),
+            ));
+        }
+        if self.bodies.is_empty() {
+            return Err(Error::field(
+                "body",
+                "the scene has no bodies; add at least one [[body]]",
+            ));
+        }
+        let mut estimate = 0.0;
+        for (k, b) in self.bodies.iter().enumerate() {
+            let at = format!("body[{k}]");
+            for (axis, v) in ["x", "y", "z"].iter().zip(b.center) {
+                finite(&format!("{at}.center.{axis}"), v)?;
+            }
+            for (axis, v) in ["x", "y", "z"].iter().zip(b.velocity) {
+                finite(&format!("{at}.velocity.{axis}"), v)?;
+            }
+            finite(&format!("{at}.temperature"), b.temperature)?;
+            if b.temperature < 0.0 {
+                return Err(Error::field(
+                    format!("{at}.temperature"),
+                    format!("= {}: must be ≥ 0", b.temperature),
+                ));
+            }
+            validate_shape(&format!("{at}.shape"), &b.shape)?;
+            estimate += b.shape.estimated_count();
+        }
+        // Bytes a particle costs during a run: state, neighbour list, bonds and scratch,
+        // generously rounded up from the measured peak resident size.
+        let bytes_per_particle = 600.0;
+        let need = estimate * bytes_per_particle;
+        let have = available_memory();
+        if estimate > u32::MAX as f64 / 2.0 || need > have {
+            return Err(Error::field(
+                "body",
+                format!(
+                    "about {estimate:.3e} particles need about {:.1} GB, more than the {:.1} GB available; make the bodies smaller",
+                    need / 1e9,
+                    have / 1e9
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Build the initial state: lattice sites, bonds within each body, velocities. Fails
+    /// when bodies overlap or explicit particles coincide.
+    pub fn build(&self) -> Result<System, Error> {
+        let m = &self.material;
+        let a = m.r_eq();
+        let mut sys = System {
+            mass: m.mass,
+            ..Default::default()
+        };
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.seed);
+        for (k, body) in self.bodies.iter().enumerate() {
+            let sites = body.shape.sites(a);
+            if sites.offsets.is_empty() {
+                return Err(Error::field(
+                    format!("body[{k}].shape"),
+                    "holds no lattice site; make it larger",
+                ));
+            }
+            let base = sys.pos.len() as u32;
+            let centre = Vector3::from(body.center);
+            let bulk = Vector3::from(body.velocity);
+            let thermal = seed_velocities(&mut rng, sites.offsets.len(), m.mass, body.temperature);
+            for (p, (o, t)) in sites.offsets.iter().zip(thermal).enumerate() {
+                sys.pos.push(centre + Vector3::from(*o));
+                let own = sites
+                    .velocities
+                    .as_ref()
+                    .map_or(Vector3::zeros(), |v| Vector3::from(v[p]));
+                sys.vel.push(bulk + own + t);
+                sys.body.push(k as u32);
+            }
+            if m.kappa > 0.0 {
+                sys.bonds.extend(sites.bonds.iter().map(|&[i, j]| BondPair {
+                    i: base + i,
+                    j: base + j,
+                }));
+            }
+            sys.body_names.push(body.name.clone());
+        }
+        sys.force = vec![Vector3::zeros(); sys.len()];
+        sys.sort_bonds();
+        check_overlaps(&sys, a)?;
+        Ok(sys)
+    }
+
+    /// The scene as TOML text.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a scene always serialises")
+    }
+}
+
+fn finite(field: &str, v: f64) -> Result<(), Error> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::field(
+            field,
+            format!("= {v}: must be a finite number"),
+        ))
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), Error> {
+    finite(field, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::field(field, format!("= {v}: must be > 0")))
+    }
+}
+
+fn at_least_one(field: &str, v: u32) -> Result<(), Error> {
+    if v >= 1 {
+        Ok(())
+    } else {
+        Err(Error::field(
+            field,
+            "= 0: must be ≥ 1 (a count of lattice sites)",
+        ))
+    }
+}
+
+fn validate_shape(at: &str, shape: &Shape) -> Result<(), Error> {
+    match shape {
+        Shape::Block { nx, ny, nz } => {
+            at_least_one(&format!("{at}.nx"), *nx)?;
+            at_least_one(&format!("{at}.ny"), *ny)?;
+            at_least_one(&format!("{at}.nz"), *nz)
+        }
+        Shape::Slab { width, layers } => {
+            at_least_one(&format!("{at}.width"), *width)?;
+            at_least_one(&format!("{at}.layers"), *layers)
+        }
+        Shape::Disc { diameter, layers } => {
+            positive(&format!("{at}.diameter"), *diameter)?;
+            at_least_one(&format!("{at}.layers"), *layers)
+        }
+        Shape::Sphere { diameter } => positive(&format!("{at}.diameter"), *diameter),
+        Shape::Cylinder { diameter, length } => {
+            positive(&format!("{at}.diameter"), *diameter)?;
+            at_least_one(&format!("{at}.length"), *length)
+        }
+        Shape::Points {
+            positions,
+            velocities,
+            bonds,
+        } => {
+            if positions.is_empty() {
+                return Err(Error::field(
+                    format!("{at}.positions"),
+                    "is empty; give at least one [x, y, z]",
+                ));
+            }
+            for (p, x) in positions.iter().enumerate() {
+                for (axis, v) in ["x", "y", "z"].iter().zip(x) {
+                    finite(&format!("{at}.positions[{p}].{axis}"), *v)?;
+                }
+            }
+            if let Some(v) = velocities {
+                if v.len() != positions.len() {
+                    return Err(Error::field(
+                        format!("{at}.velocities"),
+                        format!(
+                            "has {} entries for {} positions; give one per position",
+                            v.len(),
+                            positions.len()
+                        ),
+                    ));
+                }
+                for (p, x) in v.iter().enumerate() {
+                    for (axis, c) in ["x", "y", "z"].iter().zip(x) {
+                        finite(&format!("{at}.velocities[{p}].{axis}"), *c)?;
+                    }
+                }
+            }
+            let mut seen = std::collections::HashSet::new();
+            for (k, &[i, j]) in bonds.iter().enumerate() {
+                let n = positions.len() as u32;
+                if i >= n || j >= n || i == j {
+                    return Err(Error::field(
+                        format!("{at}.bonds[{k}]"),
+                        format!(
+                            "= [{i}, {j}]: must join two different particles, indices 0..{}",
+                            n - 1
+                        ),
+                    ));
+                }
+                if !seen.insert((i.min(j), i.max(j))) {
+                    return Err(Error::field(
+                        format!("{at}.bonds[{k}]"),
+                        format!("= [{i}, {j}]: repeats an earlier bond"),
+                    ));
+                }
+            }
+            Ok(())
+        }
+    }
+}
+
+/// Refuse particles of different bodies closer than `r_eq` (they would start in contact,
+/// compressed) and particles of one body closer than 0.1 σ (a force of order 10^13).
+fn check_overlaps(sys: &System, r_eq: f64) -> Result<(), Error> {
+    let mut nl = NeighborList::new(r_eq * (1.0 - 1e-9), 0.0);
+    nl.build(&sys.pos);
+    for i in 0..sys.len() {
+        for &j in nl.partners(i) {
+            let j = j as usize;
+            let r = (sys.pos[i] - sys.pos[j]).norm();
+            let (bi, bj) = (sys.body[i] as usize, sys.body[j] as usize);
+            if bi != bj {
+                return Err(Error::field(
+                    format!("body[{}].center", bi.max(bj)),
+                    format!(
+                        "body '{}' overlaps body '{}': particles {} and {} are {r:.4}σ apart, closer than r_eq = {r_eq:.4}σ; move it further away",
+                        sys.body_names[bi.max(bj)],
+                        sys.body_names[bi.min(bj)],
+                        i + 1,
+                        j + 1
+                    ),
+                ));
+            }
+            if r < 0.1 {
+                return Err(Error::field(
+                    format!("body[{bi}].shape.positions"),
+                    format!(
+                        "particles {} and {} are {r:.3e}σ apart (< 0.1σ); separate them",
+                        i + 1,
+                        j + 1
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Memory available for a run (bytes): `MemAvailable` from /proc/meminfo, or 8 GB where
+/// that cannot be read.
+fn available_memory() -> f64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("MemAvailable:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<f64>().ok())
+        })
+        .map_or(8e9, |kb| kb * 1024.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_scene_parses_and_round_trips() {
+        let s = Scene::default_scene();
+        let again = Scene::from_toml(&s.to_toml(), "round trip").unwrap();
+        assert_eq!(s, again);
+    }
+
+    #[test]
+    fn bonds_never_cross_bodies() {
+        let s = Scene::default_scene();
+        let sys = s.build().unwrap();
+        assert!(sys
+            .bonds
+            .iter()
+            .all(|b| sys.body[b.i as usize] == sys.body[b.j as usize]));
+        assert!(sys.bonds.windows(2).all(|w| w[0].i <= w[1].i));
+    }
+}

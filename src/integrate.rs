@@ -67,10 +67,15 @@ impl Engine {
     }
 
     /// One velocity-Verlet step, stage by stage as LAMMPS's `Verlet::run` orders them:
-    /// 1. half kick `v += ½ dt F/m`; 2. drift `x += dt v`; 3. break check on the new
-    /// positions; 4. neighbour rebuild if needed; 5. forces at the new positions (broken
-    /// bonds already gone); 6. half kick. Energies are tallied when `tally`. Returns the
-    /// number of bonds broken at this step.
+    ///
+    /// 1. half kick `v += ½ dt F/m`;
+    /// 2. drift `x += dt v`;
+    /// 3. break check on the new positions;
+    /// 4. neighbour rebuild if needed;
+    /// 5. forces at the new positions (broken bonds already gone);
+    /// 6. half kick.
+    ///
+    /// Energies are tallied when `tally`. Returns the number of bonds broken at this step.
     pub fn step(&mut self, tally: bool) -> usize {
         let dtfm = 0.5 * self.dt / self.sys.mass;
         let dt = self.dt;

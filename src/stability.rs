@@ -53,6 +53,26 @@ pub fn stability(material: &Material, v_rel: f64) -> Stability {
     }
 }
 
+/// The fastest relative speed among `vel` (σ/τ), estimated in O(N): take the particle
+/// farthest from the mean velocity, then the largest speed relative to it. Exact for two
+/// bodies (or two particles) in uniform motion; within a factor of two always.
+pub fn fastest_relative_speed(vel: &[nalgebra::Vector3<f64>]) -> f64 {
+    if vel.is_empty() {
+        return 0.0;
+    }
+    let mean = vel.iter().sum::<nalgebra::Vector3<f64>>() / vel.len() as f64;
+    let far = vel
+        .iter()
+        .max_by(|a, b| {
+            (*a - mean)
+                .norm_squared()
+                .total_cmp(&(*b - mean).norm_squared())
+        })
+        .copied()
+        .unwrap_or(mean);
+    vel.iter().map(|v| (v - far).norm()).fold(0.0, f64::max)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -88,24 +108,4 @@ mod tests {
         let pair = [Vector3::new(3.0, 0.0, 0.0), Vector3::new(-3.0, 0.0, 0.0)];
         assert!((fastest_relative_speed(&pair) - 6.0).abs() < 1e-12);
     }
-}
-
-/// The fastest relative speed among `vel` (σ/τ), estimated in O(N): take the particle
-/// farthest from the mean velocity, then the largest speed relative to it. Exact for two
-/// bodies (or two particles) in uniform motion; within a factor of two always.
-pub fn fastest_relative_speed(vel: &[nalgebra::Vector3<f64>]) -> f64 {
-    if vel.is_empty() {
-        return 0.0;
-    }
-    let mean = vel.iter().sum::<nalgebra::Vector3<f64>>() / vel.len() as f64;
-    let far = vel
-        .iter()
-        .max_by(|a, b| {
-            (*a - mean)
-                .norm_squared()
-                .total_cmp(&(*b - mean).norm_squared())
-        })
-        .copied()
-        .unwrap_or(mean);
-    vel.iter().map(|v| (v - far).norm()).fold(0.0, f64::max)
 }

@@ -66,6 +66,30 @@ impl Engine {
         engine
     }
 
+    /// An engine continuing a run at `step`: the neighbour list is rebuilt from the
+    /// positions of its last build (`at_build`, see
+    /// [`NeighborList::positions_at_build`]) and forces are evaluated at `sys.pos`, so the
+    /// continued run is bit-identical to one that never stopped. `builds` restores the
+    /// rebuild counter.
+    #[allow(clippy::too_many_arguments)]
+    pub fn resume(
+        sys: System,
+        material: &Material,
+        breaking: Option<Breaking>,
+        dt: f64,
+        skin: f64,
+        step: u64,
+        at_build: &[Vector3<f64>],
+        builds: u64,
+    ) -> Self {
+        let mut engine = Engine::new(sys, material, breaking, dt, skin);
+        engine.nl.build(at_build);
+        engine.nl.builds = builds;
+        engine.step = step;
+        engine.compute_forces(true);
+        engine
+    }
+
     /// One velocity-Verlet step, stage by stage as LAMMPS's `Verlet::run` orders them:
     ///
     /// 1. half kick `v += ½ dt F/m`;

@@ -43,6 +43,12 @@ impl NeighborList {
         &self.list[self.start[i] as usize..self.start[i + 1] as usize]
     }
 
+    /// Positions at the last build. The list is a pure function of them (partners are
+    /// sorted), so rebuilding from these restores it bit for bit, e.g. after a restart.
+    pub fn positions_at_build(&self) -> &[Vector3<f64>] {
+        &self.at_build
+    }
+
     /// Total number of listed pairs.
     pub fn pair_count(&self) -> usize {
         self.list.len()

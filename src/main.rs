@@ -3,11 +3,13 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 use clap::{Parser, Subcommand};
 
 use hvi_dem::error::Error;
-use hvi_dem::run::{run, RunOptions};
+use hvi_dem::run::{resume, run, run_folder, RunOptions, Summary};
 use hvi_dem::scene::{Scene, DEFAULT_SCENE};
 use hvi_dem::stability::{fastest_relative_speed, stability};
 
@@ -37,6 +39,17 @@ enum Command {
         /// Run even when dt is above the hard stability bound.
         #[arg(long)]
         force_dt: bool,
+        /// Stop after this step with a checkpoint, to be continued by `resume`.
+        #[arg(long, value_name = "STEP")]
+        stop_after: Option<u64>,
+    },
+    /// Continue an interrupted run from its latest checkpoint.
+    Resume {
+        /// The run folder (DIR or DIR.partial).
+        dir: PathBuf,
+        /// Stop after this step with a checkpoint, to be continued by `resume`.
+        #[arg(long, value_name = "STEP")]
+        stop_after: Option<u64>,
     },
     /// Print a scene to edit.
     Scene {
@@ -69,6 +82,7 @@ fn dispatch(command: Command) -> Result<(), Error> {
             out,
             force,
             force_dt,
+            stop_after,
         } => {
             let scene = load(scene.as_deref())?;
             let out = out.unwrap_or_else(|| Path::new("out").join(&scene.name));
@@ -76,24 +90,22 @@ fn dispatch(command: Command) -> Result<(), Error> {
                 overwrite: force,
                 force_dt,
                 progress: std::io::stderr().is_terminal(),
+                interrupt: Some(interrupt_flag()?),
+                stop_after,
             };
             let s = run(&scene, &out, &opts)?;
-            println!(
-                "scene {}: {} particles, {} bonds, {} steps of dt = {}",
-                s.scene, s.particles, s.bonds_initial, s.steps, s.dt
-            );
-            println!("bonds broken: {} ({} left)", s.bonds_broken, s.bonds_final);
-            println!(
-                "relative ledger error: final {:.3e}, max {:.3e}",
-                s.last.relative_error(&s.initial),
-                s.max_relative_ledger_error
-            );
-            println!(
-                "wall time {:.2} s, {:.3e} atom-steps/s; output in {}",
-                s.wall_seconds,
-                s.atom_steps_per_second,
-                out.display()
-            );
+            report(&s, &out);
+            Ok(())
+        }
+        Command::Resume { dir, stop_after } => {
+            let opts = RunOptions {
+                progress: std::io::stderr().is_terminal(),
+                interrupt: Some(interrupt_flag()?),
+                stop_after,
+                ..Default::default()
+            };
+            let s = resume(&dir, &opts)?;
+            report(&s, &run_folder(&dir));
             Ok(())
         }
         Command::Scene { default } => {
@@ -140,6 +152,48 @@ fn dispatch(command: Command) -> Result<(), Error> {
             Ok(())
         }
     }
+}
+
+/// Print what a run did; for one that stopped early, how to continue it.
+fn report(s: &Summary, out: &Path) {
+    if !s.complete {
+        println!(
+            "stopped at step {} of {}; continue with `hvi-dem resume {}`",
+            s.steps_done,
+            s.steps,
+            out.display()
+        );
+        return;
+    }
+    println!(
+        "scene {}: {} particles, {} bonds, {} steps of dt = {}",
+        s.scene, s.particles, s.bonds_initial, s.steps, s.dt
+    );
+    println!("bonds broken: {} ({} left)", s.bonds_broken, s.bonds_final);
+    println!(
+        "relative ledger error: final {:.3e}, max {:.3e}",
+        s.last.relative_error(&s.initial),
+        s.max_relative_ledger_error
+    );
+    println!(
+        "wall time {:.2} s, {:.3e} atom-steps/s; output in {}",
+        s.wall_seconds,
+        s.atom_steps_per_second,
+        out.display()
+    );
+}
+
+/// A flag SIGINT and SIGTERM set, for the run to stop cleanly after its current step; a
+/// second signal ends the process at once (exit code 130).
+fn interrupt_flag() -> Result<Arc<AtomicBool>, Error> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let flag = Arc::new(AtomicBool::new(false));
+    for sig in [SIGINT, SIGTERM] {
+        signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))
+            .and_then(|_| signal_hook::flag::register(sig, Arc::clone(&flag)))
+            .map_err(|e| Error::Run(format!("cannot install the signal handler: {e}")))?;
+    }
+    Ok(flag)
 }
 
 fn verdict(dt: f64, st: &hvi_dem::stability::Stability) -> &'static str {

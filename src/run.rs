@@ -1,19 +1,30 @@
 //! A whole run: scene → build → steps → thermo, dumps and summary in an output folder.
 //!
 //! Output is written into `DIR.partial` and renamed to `DIR` only when the run finished,
-//! so a folder named `DIR` always holds a complete run. On failure the partial folder is
-//! removed and the error says why.
+//! so a folder named `DIR` always holds a complete run. Every whole file (scene,
+//! summary, checkpoint) is written to a temporary name and renamed into place; the thermo
+//! table and dump are appended, and each checkpoint records their length at its step.
+//!
+//! A run that stops early keeps `DIR.partial`: when interrupted (SIGINT/SIGTERM, or at
+//! `--stop-after`) it writes a checkpoint and a summary with `"complete": false`; when a
+//! write fails (disk full, read-only folder) it keeps its last good checkpoint.
+//! [`resume`] continues from the newest readable checkpoint, cutting thermo and dump
+//! back to it. A blow-up removes the partial folder: the run is not worth continuing.
 
-use std::fs::{self, File};
-use std::io::{BufWriter, Write};
+use std::fs;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
+use nalgebra::Vector3;
 use serde::Serialize;
 
+use crate::checkpoint::{self, Checkpoint};
 use crate::error::Error;
 use crate::integrate::Engine;
+use crate::io::atomic::{self, Stream};
 use crate::io::{dump, thermo};
 use crate::ledger::Ledger;
 use crate::scene::Scene;
@@ -28,9 +39,16 @@ pub struct RunOptions {
     pub force_dt: bool,
     /// Show a progress bar (on a terminal).
     pub progress: bool,
+    /// When set (by a SIGINT/SIGTERM handler), the run stops after the current step with
+    /// a checkpoint and an incomplete summary, and returns an error saying so.
+    pub interrupt: Option<Arc<AtomicBool>>,
+    /// Stop after this step with a checkpoint and an incomplete summary, to split a long
+    /// job into legs; `resume` continues it.
+    pub stop_after: Option<u64>,
 }
 
-/// What a finished run reports, also written as `summary.json`.
+/// What a run reports, also written as `summary.json` (`complete` false when it stopped
+/// early).
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
     pub scene: String,
@@ -40,6 +58,8 @@ pub struct Summary {
     pub bonds_final: usize,
     pub bonds_broken: usize,
     pub steps: u64,
+    /// Steps taken: `steps` when complete.
+    pub steps_done: u64,
     pub dt: f64,
     pub initial: Ledger,
     pub last: Ledger,
@@ -73,16 +93,389 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
         eprintln!("warning: run.dt = {dt} is above the accuracy bound {:.3e}; expect ledger error above 1e-3", stab.dt_accurate);
     }
     let staging = prepare_output(out, opts.overwrite)?;
-    let result = integrate(scene, sys, stab, &staging, opts);
-    match result {
-        Ok(summary) => {
-            finish_output(&staging, out)?;
-            Ok(summary)
+    let started = Instant::now();
+    let job = Job {
+        scene,
+        stab,
+        staging: staging.clone(),
+        out: out.to_path_buf(),
+        opts,
+    };
+    let r = &scene.run;
+    let engine = Engine::new(sys, &scene.material, scene.breaking(), r.dt, r.skin);
+    let first = Ledger::of(&engine);
+    let mut files = Files {
+        thermo: Stream::create(&staging.join("thermo.tsv"))?,
+        dump: match r.dump_every {
+            0 => None,
+            _ => Some(Stream::create(&staging.join("dump.lammpstrj"))?),
+        },
+    };
+    atomic::write(&staging.join("scene.toml"), scene.to_toml().as_bytes())?;
+    files.thermo.put(|w| {
+        thermo::write_header(w)?;
+        thermo::write_row(w, &first, &first)
+    })?;
+    if let Some(d) = files.dump.as_mut() {
+        d.put(|w| dump::write_frame(w, 0, &engine.sys))?;
+    }
+    let progress = Progress {
+        bonds_initial: engine.sys.bonds.len(),
+        first,
+        last: first,
+        max_err: 0.0,
+        wall_before: 0.0,
+        checkpoint: None,
+    };
+    job.drive(engine, progress, files, started)
+}
+
+/// Continue the interrupted run in `dir` (the run folder `DIR` or its `DIR.partial`)
+/// from its newest readable checkpoint, to the end of its scene, bit for bit as if it had
+/// never stopped. A newer checkpoint that is damaged is set aside as `*.refused`.
+pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
+    let started = Instant::now();
+    let (staging, out) = locate(dir)?;
+    let (path, ck) = checkpoint::latest(&staging)?;
+    for newer in checkpoint::list(&staging).into_iter().filter(|p| p > &path) {
+        let mut refused = newer.clone().into_os_string();
+        refused.push(".refused");
+        fs::rename(&newer, &refused).map_err(|e| Error::io(&newer, e))?;
+    }
+    let shown = path.display().to_string();
+    let scene = Scene::from_toml(&ck.scene, &shown)?;
+    let mut sys = scene.build()?;
+    let stab = stability(&scene.material, fastest_relative_speed(&sys.vel));
+    if sys.len() != ck.pos.len() || ck.step > scene.steps() {
+        return Err(Error::Input(format!(
+            "{shown}: holds {} particles at step {}, but its scene builds {} particles and runs {} steps; the checkpoint does not belong to this scene",
+            ck.pos.len(),
+            ck.step,
+            sys.len(),
+            scene.steps()
+        )));
+    }
+    sys.pos = ck.pos;
+    sys.vel = ck.vel;
+    sys.bonds = ck.bonds;
+    sys.broken = ck.broken;
+    let r = &scene.run;
+    let engine = Engine::resume(
+        sys,
+        &scene.material,
+        scene.breaking(),
+        r.dt,
+        r.skin,
+        ck.step,
+        &ck.at_build,
+        ck.builds,
+    );
+    let same = |a: &Vector3<f64>, b: &Vector3<f64>| {
+        a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+    };
+    if let Some(i) = (0..ck.force.len()).find(|&i| !same(&engine.sys.force[i], &ck.force[i])) {
+        return Err(Error::Run(format!(
+            "{shown}: the force on particle {} recomputed at step {} differs from the saved one; this build cannot continue the run bit-identically",
+            i + 1,
+            ck.step
+        )));
+    }
+    let files = Files {
+        thermo: Stream::resume(&staging.join("thermo.tsv"), ck.thermo_len)?,
+        dump: match r.dump_every {
+            0 => None,
+            _ => Some(Stream::resume(
+                &staging.join("dump.lammpstrj"),
+                ck.dump_len,
+            )?),
+        },
+    };
+    let progress = Progress {
+        bonds_initial: ck.bonds_initial as usize,
+        first: ck.first,
+        last: ck.last,
+        max_err: ck.max_err,
+        wall_before: ck.wall_seconds,
+        checkpoint: Some(ck.step),
+    };
+    let job = Job {
+        scene: &scene,
+        stab,
+        staging,
+        out,
+        opts,
+    };
+    job.drive(engine, progress, files, started)
+}
+
+/// The staging folder and final folder of the run that `dir` names: `DIR.partial` and
+/// `DIR`, given either.
+fn locate(dir: &Path) -> Result<(PathBuf, PathBuf), Error> {
+    let out = run_folder(dir);
+    let staging = staging_path(&out);
+    if !staging.is_dir() {
+        return Err(Error::Input(if out.is_dir() {
+            format!(
+                "{}: the run there is finished (there is no {}); nothing to resume",
+                out.display(),
+                staging.display()
+            )
+        } else {
+            format!(
+                "{}: no such run folder (neither it nor {} exists)",
+                dir.display(),
+                staging.display()
+            )
+        }));
+    }
+    if out.exists() {
+        return Err(Error::Input(format!(
+            "{}: exists beside the unfinished {}; move it away to resume into that name",
+            out.display(),
+            staging.display()
+        )));
+    }
+    Ok((staging, out))
+}
+
+/// The folder a run named by `dir` (`DIR` or `DIR.partial`) has when finished: `DIR`.
+pub fn run_folder(dir: &Path) -> PathBuf {
+    let name = dir.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    match name.strip_suffix(".partial") {
+        Some(base) if !base.is_empty() => dir.with_file_name(base),
+        _ => dir.to_path_buf(),
+    }
+}
+
+/// One run being carried out: what it runs and where it writes.
+struct Job<'a> {
+    scene: &'a Scene,
+    stab: Stability,
+    /// `DIR.partial`, where everything is written until the run is complete.
+    staging: PathBuf,
+    /// `DIR`, the name the finished run takes.
+    out: PathBuf,
+    opts: &'a RunOptions,
+}
+
+/// The running tallies a checkpoint must carry.
+struct Progress {
+    bonds_initial: usize,
+    first: Ledger,
+    last: Ledger,
+    max_err: f64,
+    /// Wall seconds of earlier legs of the run.
+    wall_before: f64,
+    /// Step of the newest checkpoint written or resumed from.
+    checkpoint: Option<u64>,
+}
+
+/// The streamed outputs.
+struct Files {
+    thermo: Stream,
+    dump: Option<Stream>,
+}
+
+impl Job<'_> {
+    /// Step `engine` to the end of the scene, writing thermo rows, dump frames and
+    /// checkpoints; stop early, with a checkpoint and an incomplete summary, when
+    /// interrupted or at `opts.stop_after`.
+    fn drive(
+        &self,
+        mut engine: Engine,
+        mut p: Progress,
+        mut files: Files,
+        started: Instant,
+    ) -> Result<Summary, Error> {
+        let r = &self.scene.run;
+        let steps = self.scene.steps();
+        let (stab, dt) = (&self.stab, r.dt);
+        let written = |e: Error, p: &Progress, step: u64| self.kept(e, p, step);
+        if p.checkpoint.is_none() {
+            self.checkpoint(&engine, &mut p, &mut files, started)
+                .map_err(|e| written(e, &p, 0))?;
         }
-        Err(e) => {
-            let _ = fs::remove_dir_all(&staging);
-            Err(e)
+        let bar = progress_bar(steps, self.opts.progress);
+        bar.set_position(engine.step);
+        let tolerance = 0.05;
+        for step in engine.step + 1..=steps {
+            let tally = step % r.thermo_every == 0 || step == steps;
+            engine.step(tally);
+            if tally {
+                if let Some((i, what)) = engine.first_non_finite() {
+                    return Err(self.failed(blow_up(
+                        step,
+                        i + 1,
+                        &format!("non-finite {what}"),
+                        stab,
+                        dt,
+                    )));
+                }
+                p.last = Ledger::of(&engine);
+                let err = p.last.relative_error(&p.first);
+                p.max_err = p.max_err.max(err);
+                if !err.is_finite() || err > tolerance {
+                    let i = engine
+                        .sys
+                        .force
+                        .iter()
+                        .enumerate()
+                        .max_by(|a, b| a.1.norm_squared().total_cmp(&b.1.norm_squared()))
+                        .map_or(0, |(i, _)| i);
+                    return Err(self.failed(blow_up(
+                        step,
+                        i + 1,
+                        &format!(
+                            "ledger error {err:.3e} above {tolerance} (largest force on this particle)"
+                        ),
+                        stab,
+                        dt,
+                    )));
+                }
+                let (last, first) = (p.last, p.first);
+                files
+                    .thermo
+                    .put(|w| thermo::write_row(w, &last, &first))
+                    .map_err(|e| written(e, &p, step))?;
+                bar.set_message(format!(
+                    "ledger ΔE/E {err:.2e}  bonds broken {}",
+                    p.last.breaks
+                ));
+            }
+            if let Some(d) = files.dump.as_mut() {
+                if step % r.dump_every == 0 {
+                    d.put(|w| dump::write_frame(w, step, &engine.sys))
+                        .map_err(|e| written(e, &p, step))?;
+                }
+            }
+            if step % 64 == 0 {
+                bar.set_position(step);
+            }
+            if step == steps {
+                break;
+            }
+            let signalled = self
+                .opts
+                .interrupt
+                .as_ref()
+                .is_some_and(|f| f.load(Ordering::Relaxed));
+            let stop = signalled || self.opts.stop_after == Some(step);
+            if stop || (r.checkpoint_every > 0 && step % r.checkpoint_every == 0) {
+                self.checkpoint(&engine, &mut p, &mut files, started)
+                    .map_err(|e| written(e, &p, step))?;
+            }
+            if stop {
+                bar.finish_and_clear();
+                let summary = self.summary(&engine, &p, started, false);
+                self.write_summary(&summary)
+                    .map_err(|e| written(e, &p, step))?;
+                if signalled {
+                    return Err(Error::Run(format!(
+                        "interrupted at step {step} of {steps}: checkpoint written in {}; continue with `hvi-dem resume {}`",
+                        self.staging.display(),
+                        self.out.display()
+                    )));
+                }
+                return Ok(summary);
+            }
         }
+        bar.finish_and_clear();
+        let step = engine.step;
+        files.thermo.sync().map_err(|e| written(e, &p, step))?;
+        if let Some(d) = files.dump.as_mut() {
+            d.sync().map_err(|e| written(e, &p, step))?;
+        }
+        let summary = self.summary(&engine, &p, started, true);
+        self.write_summary(&summary)
+            .map_err(|e| written(e, &p, step))?;
+        let ckdir = checkpoint::folder(&self.staging);
+        fs::remove_dir_all(&ckdir).map_err(|e| written(Error::io(&ckdir, e), &p, step))?;
+        finish_output(&self.staging, &self.out)?;
+        Ok(summary)
+    }
+
+    /// Sync the streams and save a checkpoint of the state now.
+    fn checkpoint(
+        &self,
+        engine: &Engine,
+        p: &mut Progress,
+        files: &mut Files,
+        started: Instant,
+    ) -> Result<(), Error> {
+        let thermo_len = files.thermo.sync()?;
+        let dump_len = match files.dump.as_mut() {
+            Some(d) => d.sync()?,
+            None => 0,
+        };
+        let s = &engine.sys;
+        let ck = Checkpoint {
+            scene: self.scene.to_toml(),
+            step: engine.step,
+            bonds_initial: p.bonds_initial as u64,
+            builds: engine.nl.builds,
+            max_err: p.max_err,
+            wall_seconds: p.wall_before + started.elapsed().as_secs_f64(),
+            thermo_len,
+            dump_len,
+            first: p.first,
+            last: p.last,
+            pos: s.pos.clone(),
+            vel: s.vel.clone(),
+            force: s.force.clone(),
+            at_build: engine.nl.positions_at_build().to_vec(),
+            bonds: s.bonds.clone(),
+            broken: s.broken.clone(),
+        };
+        checkpoint::save(&self.staging, &ck, 2)?;
+        p.checkpoint = Some(engine.step);
+        Ok(())
+    }
+
+    fn summary(&self, engine: &Engine, p: &Progress, started: Instant, complete: bool) -> Summary {
+        let wall = p.wall_before + started.elapsed().as_secs_f64();
+        Summary {
+            scene: self.scene.name.clone(),
+            complete,
+            particles: engine.sys.len(),
+            bonds_initial: p.bonds_initial,
+            bonds_final: engine.sys.bonds.len(),
+            bonds_broken: engine.sys.broken.len(),
+            steps: self.scene.steps(),
+            steps_done: engine.step,
+            dt: self.scene.run.dt,
+            initial: p.first,
+            last: p.last,
+            max_relative_ledger_error: p.max_err,
+            stability: self.stab,
+            neighbor_builds: engine.nl.builds,
+            wall_seconds: wall,
+            atom_steps_per_second: engine.sys.len() as f64 * engine.step as f64 / wall.max(1e-9),
+        }
+    }
+
+    fn write_summary(&self, summary: &Summary) -> Result<(), Error> {
+        let json = serde_json::to_string_pretty(summary).expect("summary serialises");
+        atomic::write(&self.staging.join("summary.json"), (json + "\n").as_bytes())
+    }
+
+    /// A write failure at `step`: the run stops, its folder stays `DIR.partial` with the
+    /// last good checkpoint.
+    fn kept(&self, e: Error, p: &Progress, step: u64) -> Error {
+        let ck = match p.checkpoint {
+            Some(k) => format!("its last checkpoint (step {k}) is kept"),
+            None => "no checkpoint was written".into(),
+        };
+        Error::Run(format!(
+            "{e} — the run stopped at step {step}; {ck} in {}: fix the cause, then `hvi-dem resume {}`",
+            self.staging.display(),
+            self.out.display()
+        ))
+    }
+
+    /// A blow-up: nothing worth resuming, so the staging folder goes.
+    fn failed(&self, e: Error) -> Error {
+        let _ = fs::remove_dir_all(&self.staging);
+        e
     }
 }
 
@@ -95,6 +488,14 @@ fn prepare_output(out: &Path, overwrite: bool) -> Result<PathBuf, Error> {
         )));
     }
     let staging = staging_path(out);
+    if staging.exists() && !overwrite {
+        return Err(Error::Input(format!(
+            "--out {}: {} holds an unfinished run; continue it with `hvi-dem resume {}`, or pass --force to start over",
+            out.display(),
+            staging.display(),
+            out.display()
+        )));
+    }
     if staging.exists() {
         fs::remove_dir_all(&staging).map_err(|e| {
             Error::Input(format!(
@@ -128,125 +529,6 @@ fn finish_output(staging: &Path, out: &Path) -> Result<(), Error> {
         fs::remove_dir_all(out).map_err(|e| Error::io(out, e))?;
     }
     fs::rename(staging, out).map_err(|e| Error::io(out, e))
-}
-
-fn create(dir: &Path, name: &str) -> Result<BufWriter<File>, Error> {
-    let p = dir.join(name);
-    File::create(&p)
-        .map(|f| BufWriter::with_capacity(1 << 20, f))
-        .map_err(|e| Error::io(&p, e))
-}
-
-fn integrate(
-    scene: &Scene,
-    sys: crate::system::System,
-    stab: Stability,
-    dir: &Path,
-    opts: &RunOptions,
-) -> Result<Summary, Error> {
-    let r = &scene.run;
-    let steps = scene.steps();
-    let started = Instant::now();
-    let mut engine = Engine::new(sys, &scene.material, scene.breaking(), r.dt, r.skin);
-    let bonds_initial = engine.sys.bonds.len();
-    fs::write(dir.join("scene.toml"), scene.to_toml())
-        .map_err(|e| Error::io(&dir.join("scene.toml"), e))?;
-    let mut thermo_out = create(dir, "thermo.tsv")?;
-    let mut dump_out = if r.dump_every > 0 {
-        Some(create(dir, "dump.lammpstrj")?)
-    } else {
-        None
-    };
-    let io_err = |name: &str| {
-        let p = dir.join(name);
-        move |e: std::io::Error| Error::io(&p, e)
-    };
-    let first = Ledger::of(&engine);
-    thermo::write_header(&mut thermo_out).map_err(io_err("thermo.tsv"))?;
-    thermo::write_row(&mut thermo_out, &first, &first).map_err(io_err("thermo.tsv"))?;
-    if let Some(d) = dump_out.as_mut() {
-        dump::write_frame(d, 0, &engine.sys).map_err(io_err("dump.lammpstrj"))?;
-    }
-    let bar = progress_bar(steps, opts.progress);
-    let mut last = first;
-    let mut max_err: f64 = 0.0;
-    let tolerance = 0.05;
-    for step in 1..=steps {
-        let tally = step % r.thermo_every == 0 || step == steps;
-        engine.step(tally);
-        if tally {
-            if let Some((i, what)) = engine.first_non_finite() {
-                return Err(blow_up(
-                    step,
-                    i + 1,
-                    &format!("non-finite {what}"),
-                    &stab,
-                    r.dt,
-                ));
-            }
-            last = Ledger::of(&engine);
-            let err = last.relative_error(&first);
-            max_err = max_err.max(err);
-            if !err.is_finite() || err > tolerance {
-                let i = engine
-                    .sys
-                    .force
-                    .iter()
-                    .enumerate()
-                    .max_by(|a, b| a.1.norm_squared().total_cmp(&b.1.norm_squared()))
-                    .map_or(0, |(i, _)| i);
-                return Err(blow_up(
-                    step,
-                    i + 1,
-                    &format!(
-                        "ledger error {err:.3e} above {tolerance} (largest force on this particle)"
-                    ),
-                    &stab,
-                    r.dt,
-                ));
-            }
-            thermo::write_row(&mut thermo_out, &last, &first).map_err(io_err("thermo.tsv"))?;
-            bar.set_message(format!(
-                "ledger ΔE/E {err:.2e}  bonds broken {}",
-                last.breaks
-            ));
-        }
-        if let Some(d) = dump_out.as_mut() {
-            if step % r.dump_every == 0 {
-                dump::write_frame(d, step, &engine.sys).map_err(io_err("dump.lammpstrj"))?;
-            }
-        }
-        if step % 64 == 0 {
-            bar.set_position(step);
-        }
-    }
-    bar.finish_and_clear();
-    thermo_out.flush().map_err(io_err("thermo.tsv"))?;
-    if let Some(mut d) = dump_out {
-        d.flush().map_err(io_err("dump.lammpstrj"))?;
-    }
-    let wall = started.elapsed().as_secs_f64();
-    let summary = Summary {
-        scene: scene.name.clone(),
-        complete: true,
-        particles: engine.sys.len(),
-        bonds_initial,
-        bonds_final: engine.sys.bonds.len(),
-        bonds_broken: engine.sys.broken.len(),
-        steps,
-        dt: r.dt,
-        initial: first,
-        last,
-        max_relative_ledger_error: max_err,
-        stability: stab,
-        neighbor_builds: engine.nl.builds,
-        wall_seconds: wall,
-        atom_steps_per_second: engine.sys.len() as f64 * steps as f64 / wall.max(1e-9),
-    };
-    let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
-    fs::write(dir.join("summary.json"), json + "\n")
-        .map_err(|e| Error::io(&dir.join("summary.json"), e))?;
-    Ok(summary)
 }
 
 fn blow_up(step: u64, id: usize, cause: &str, stab: &Stability, dt: f64) -> Error {

@@ -77,6 +77,10 @@ pub struct RunSpec {
     /// Neighbour-list skin (σ), > 0. Default 0.3, as LAMMPS `neighbor 0.3 bin`.
     #[serde(default = "default_skin")]
     pub skin: f64,
+    /// Checkpoint every this many steps (the run can be resumed from the latest); 0
+    /// writes one only at step 0 and when the run is interrupted. Default 10000.
+    #[serde(default = "default_checkpoint_every")]
+    pub checkpoint_every: u64,
 }
 
 fn default_thermo_every() -> u64 {
@@ -85,6 +89,10 @@ fn default_thermo_every() -> u64 {
 
 fn default_skin() -> f64 {
     0.3
+}
+
+fn default_checkpoint_every() -> u64 {
+    10_000
 }
 
 /// `[[body]]`: one body of the scene.

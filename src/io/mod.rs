@@ -1,5 +1,6 @@
 //! Files in and out: LAMMPS-style dumps, the thermo table, the run summary.
 
+pub mod atomic;
 pub mod dump;
 pub mod thermo;
 

@@ -1,0 +1,477 @@
+//! Checkpoints: everything a run needs to continue bit for bit, in a versioned binary file
+//! with a checksum.
+//!
+//! A run folder keeps its checkpoints in `checkpoints/step-NNNNNNNNNNNN.ckpt` (the step,
+//! zero-padded so names sort by step). Layout of version 1, all integers little-endian,
+//! every `f64` as its exact IEEE-754 bits:
+//!
+//! ```text
+//! "HVIDEMCK"            8 bytes magic
+//! version               u32
+//! payload length        u64
+//! payload               (below)
+//! checksum              u64, FNV-1a 64 of every byte before it
+//! ```
+//!
+//! Payload, in order: the scene TOML (u64 length + UTF-8 bytes); step; bonds at step 0;
+//! neighbour builds so far; largest ledger error so far; wall seconds so far; byte lengths
+//! of `thermo.tsv` and `dump.lammpstrj` at this step; the step-0 ledger (the E₀
+//! reference) and the last thermo ledger; positions, velocities and forces (count + 3
+//! f64 each); positions at the last neighbour build (count + 3 f64 each); intact bonds in
+//! storage order (count + two u32); broken bonds in breaking order (count + two u32, step
+//! u64, length f64, energy f64).
+//!
+//! What is not stored is derived: bodies, names and masses from the scene; the neighbour
+//! list from the positions at its last build (it is a pure function of them); energies
+//! from the forces recomputed at the saved positions, which must match the saved forces
+//! bit for bit. Scratch of the breaking rule is reset after every check and holds nothing.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+
+use crate::error::Error;
+use crate::io::atomic;
+use crate::ledger::Ledger;
+use crate::model::BondPair;
+use crate::system::BrokenBond;
+
+/// Magic bytes opening every checkpoint.
+const MAGIC: &[u8; 8] = b"HVIDEMCK";
+/// The format version this build writes and reads.
+pub const VERSION: u32 = 1;
+/// Bytes before the payload: magic, version, payload length.
+const HEADER: usize = 8 + 4 + 8;
+
+/// The saved state of a run at `step`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checkpoint {
+    /// The scene, as TOML.
+    pub scene: String,
+    /// Steps taken.
+    pub step: u64,
+    /// Bonds at step 0.
+    pub bonds_initial: u64,
+    /// Neighbour-list builds so far.
+    pub builds: u64,
+    /// Largest `|E − E₀| / |E₀|` over the thermo rows so far.
+    pub max_err: f64,
+    /// Wall-clock seconds spent so far.
+    pub wall_seconds: f64,
+    /// Bytes of `thermo.tsv` written up to this step.
+    pub thermo_len: u64,
+    /// Bytes of `dump.lammpstrj` written up to this step (0 when there is no dump).
+    pub dump_len: u64,
+    /// Ledger at step 0: the reference E₀.
+    pub first: Ledger,
+    /// Ledger of the last thermo row.
+    pub last: Ledger,
+    /// Positions (σ), velocities (σ/τ) and forces (ε/σ) at `step`.
+    pub pos: Vec<Vector3<f64>>,
+    pub vel: Vec<Vector3<f64>>,
+    pub force: Vec<Vector3<f64>>,
+    /// Positions at the last neighbour-list build (σ).
+    pub at_build: Vec<Vector3<f64>>,
+    /// Intact bonds, in storage order.
+    pub bonds: Vec<BondPair>,
+    /// Broken bonds, in the order they broke.
+    pub broken: Vec<BrokenBond>,
+}
+
+/// FNV-1a, 64 bit: `h = (h XOR byte) · 0x100000001b3`, from `0xcbf29ce484222325`.
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+impl Checkpoint {
+    /// The checkpoint as bytes, checksum included.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut p = Vec::with_capacity(64 + self.pos.len() * 100 + self.bonds.len() * 8);
+        let u64s = |p: &mut Vec<u8>, v: u64| p.extend_from_slice(&v.to_le_bytes());
+        let f64s = |p: &mut Vec<u8>, v: f64| p.extend_from_slice(&v.to_bits().to_le_bytes());
+        let vecs = |p: &mut Vec<u8>, v: &[Vector3<f64>]| {
+            u64s(p, v.len() as u64);
+            for x in v {
+                x.iter().for_each(|c| f64s(p, *c));
+            }
+        };
+        let ledger = |p: &mut Vec<u8>, l: &Ledger| {
+            u64s(p, l.step);
+            for v in [l.time, l.kinetic, l.contact, l.bond, l.broken, l.total] {
+                f64s(p, v);
+            }
+            l.momentum.iter().for_each(|c| f64s(p, *c));
+            u64s(p, l.bonds as u64);
+            u64s(p, l.breaks as u64);
+        };
+        u64s(&mut p, self.scene.len() as u64);
+        p.extend_from_slice(self.scene.as_bytes());
+        u64s(&mut p, self.step);
+        u64s(&mut p, self.bonds_initial);
+        u64s(&mut p, self.builds);
+        f64s(&mut p, self.max_err);
+        f64s(&mut p, self.wall_seconds);
+        u64s(&mut p, self.thermo_len);
+        u64s(&mut p, self.dump_len);
+        ledger(&mut p, &self.first);
+        ledger(&mut p, &self.last);
+        vecs(&mut p, &self.pos);
+        vecs(&mut p, &self.vel);
+        vecs(&mut p, &self.force);
+        vecs(&mut p, &self.at_build);
+        u64s(&mut p, self.bonds.len() as u64);
+        for b in &self.bonds {
+            p.extend_from_slice(&b.i.to_le_bytes());
+            p.extend_from_slice(&b.j.to_le_bytes());
+        }
+        u64s(&mut p, self.broken.len() as u64);
+        for b in &self.broken {
+            p.extend_from_slice(&b.bond.i.to_le_bytes());
+            p.extend_from_slice(&b.bond.j.to_le_bytes());
+            u64s(&mut p, b.step);
+            f64s(&mut p, b.length);
+            f64s(&mut p, b.energy);
+        }
+        let mut out = Vec::with_capacity(HEADER + p.len() + 8);
+        out.extend_from_slice(MAGIC);
+        out.extend_from_slice(&VERSION.to_le_bytes());
+        out.extend_from_slice(&(p.len() as u64).to_le_bytes());
+        out.extend_from_slice(&p);
+        let sum = fnv1a(&out);
+        out.extend_from_slice(&sum.to_le_bytes());
+        out
+    }
+
+    /// Read a checkpoint back; the error says what is wrong with it (not a checkpoint,
+    /// another version, truncated, corrupt).
+    pub fn from_bytes(bytes: &[u8]) -> Result<Checkpoint, String> {
+        if bytes.len() < 8 || &bytes[..8] != MAGIC {
+            return Err("not a checkpoint (no HVIDEMCK header)".into());
+        }
+        if bytes.len() < HEADER {
+            return Err(format!(
+                "truncated: {} bytes, shorter than its header",
+                bytes.len()
+            ));
+        }
+        let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+        if version != VERSION {
+            return Err(format!(
+                "format version {version}; this build reads version {VERSION} only"
+            ));
+        }
+        let len = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
+        let want = (HEADER as u64).saturating_add(len).saturating_add(8);
+        if (bytes.len() as u64) < want {
+            return Err(format!(
+                "truncated: {} bytes of the {want} its header announces",
+                bytes.len()
+            ));
+        }
+        if (bytes.len() as u64) > want {
+            return Err(format!(
+                "{} bytes, more than the {want} its header announces",
+                bytes.len()
+            ));
+        }
+        let end = bytes.len() - 8;
+        let sum = u64::from_le_bytes(bytes[end..].try_into().expect("8 bytes"));
+        if fnv1a(&bytes[..end]) != sum {
+            return Err("checksum mismatch: the file is corrupt".into());
+        }
+        let mut r = Reader {
+            b: &bytes[HEADER..end],
+        };
+        let scene_len = r.count(1)?;
+        let scene = String::from_utf8(r.take(scene_len)?.to_vec())
+            .map_err(|_| "scene text is not UTF-8".to_string())?;
+        let step = r.u64()?;
+        let bonds_initial = r.u64()?;
+        let builds = r.u64()?;
+        let max_err = r.f64()?;
+        let wall_seconds = r.f64()?;
+        let thermo_len = r.u64()?;
+        let dump_len = r.u64()?;
+        let first = r.ledger()?;
+        let last = r.ledger()?;
+        let pos = r.vecs()?;
+        let vel = r.vecs()?;
+        let force = r.vecs()?;
+        let at_build = r.vecs()?;
+        let nb = r.count(8)?;
+        let mut bonds = Vec::with_capacity(nb);
+        for _ in 0..nb {
+            bonds.push(BondPair {
+                i: r.u32()?,
+                j: r.u32()?,
+            });
+        }
+        let nk = r.count(32)?;
+        let mut broken = Vec::with_capacity(nk);
+        for _ in 0..nk {
+            broken.push(BrokenBond {
+                bond: BondPair {
+                    i: r.u32()?,
+                    j: r.u32()?,
+                },
+                step: r.u64()?,
+                length: r.f64()?,
+                energy: r.f64()?,
+            });
+        }
+        if !r.b.is_empty() {
+            return Err(format!("{} stray bytes after the state", r.b.len()));
+        }
+        let n = pos.len();
+        if vel.len() != n || force.len() != n || at_build.len() != n {
+            return Err(format!(
+                "inconsistent: {n} positions but {} velocities, {} forces, {} build positions",
+                vel.len(),
+                force.len(),
+                at_build.len()
+            ));
+        }
+        if let Some(b) = bonds
+            .iter()
+            .chain(broken.iter().map(|b| &b.bond))
+            .find(|b| b.i as usize >= n || b.j as usize >= n)
+        {
+            return Err(format!(
+                "inconsistent: bond ({}, {}) names a particle beyond {n}",
+                b.i, b.j
+            ));
+        }
+        Ok(Checkpoint {
+            scene,
+            step,
+            bonds_initial,
+            builds,
+            max_err,
+            wall_seconds,
+            thermo_len,
+            dump_len,
+            first,
+            last,
+            pos,
+            vel,
+            force,
+            at_build,
+            bonds,
+            broken,
+        })
+    }
+}
+
+/// A bounds-checked little-endian reader: every read past the end is an error.
+struct Reader<'a> {
+    b: &'a [u8],
+}
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
+        if n > self.b.len() {
+            return Err("truncated payload".into());
+        }
+        let (head, rest) = self.b.split_at(n);
+        self.b = rest;
+        Ok(head)
+    }
+    fn u32(&mut self) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(self.take(4)?.try_into().expect("4")))
+    }
+    fn u64(&mut self) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8")))
+    }
+    fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_bits(self.u64()?))
+    }
+    /// A count of items of `size` bytes each, refused when they cannot fit in what is
+    /// left (so a corrupt count never allocates).
+    fn count(&mut self, size: usize) -> Result<usize, String> {
+        let n = self.u64()?;
+        if n > (self.b.len() / size) as u64 {
+            return Err(format!("a count of {n} overruns the payload"));
+        }
+        Ok(n as usize)
+    }
+    fn vecs(&mut self) -> Result<Vec<Vector3<f64>>, String> {
+        let n = self.count(24)?;
+        let mut v = Vec::with_capacity(n);
+        for _ in 0..n {
+            v.push(Vector3::new(self.f64()?, self.f64()?, self.f64()?));
+        }
+        Ok(v)
+    }
+    fn ledger(&mut self) -> Result<Ledger, String> {
+        Ok(Ledger {
+            step: self.u64()?,
+            time: self.f64()?,
+            kinetic: self.f64()?,
+            contact: self.f64()?,
+            bond: self.f64()?,
+            broken: self.f64()?,
+            total: self.f64()?,
+            momentum: [self.f64()?, self.f64()?, self.f64()?],
+            bonds: self.u64()? as usize,
+            breaks: self.u64()? as usize,
+        })
+    }
+}
+
+/// The checkpoint folder of a run folder.
+pub fn folder(run_dir: &Path) -> PathBuf {
+    run_dir.join("checkpoints")
+}
+
+/// Path of the checkpoint for `step` in run folder `run_dir`.
+pub fn path(run_dir: &Path, step: u64) -> PathBuf {
+    folder(run_dir).join(format!("step-{step:012}.ckpt"))
+}
+
+/// Write `ck` into `run_dir` atomically, then delete all but the newest `keep`.
+pub fn save(run_dir: &Path, ck: &Checkpoint, keep: usize) -> Result<PathBuf, Error> {
+    let dir = folder(run_dir);
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let p = path(run_dir, ck.step);
+    atomic::write(&p, &ck.to_bytes())?;
+    for old in list(run_dir).into_iter().rev().skip(keep) {
+        let _ = std::fs::remove_file(old);
+    }
+    Ok(p)
+}
+
+/// Checkpoint files of `run_dir`, oldest first.
+pub fn list(run_dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(folder(run_dir)) else {
+        return Vec::new();
+    };
+    let mut v: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("step-") && n.ends_with(".ckpt"))
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// The newest checkpoint of `run_dir` that reads back whole. Each newer one refused is
+/// reported on stderr with its reason; when none is usable the error lists them all.
+pub fn latest(run_dir: &Path) -> Result<(PathBuf, Checkpoint), Error> {
+    let files = list(run_dir);
+    if files.is_empty() {
+        return Err(Error::Input(format!(
+            "{}: no checkpoint to resume from (none in {})",
+            run_dir.display(),
+            folder(run_dir).display()
+        )));
+    }
+    let mut refused = Vec::new();
+    for p in files.iter().rev() {
+        let read = std::fs::read(p)
+            .map_err(|e| e.to_string())
+            .and_then(|b| Checkpoint::from_bytes(&b));
+        match read {
+            Ok(ck) => {
+                for r in &refused {
+                    eprintln!("warning: checkpoint {r}; using the older {}", p.display());
+                }
+                return Ok((p.clone(), ck));
+            }
+            Err(why) => refused.push(format!("{} refused: {why}", p.display())),
+        }
+    }
+    Err(Error::Input(format!(
+        "{}: no usable checkpoint: {}",
+        run_dir.display(),
+        refused.join("; ")
+    )))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ledger(step: u64) -> Ledger {
+        Ledger {
+            step,
+            time: step as f64 * 0.001,
+            kinetic: 1.5,
+            contact: 0.25,
+            bond: -0.0,
+            broken: 1e-300,
+            total: 1.75,
+            momentum: [0.1, -0.2, f64::MIN_POSITIVE],
+            bonds: 3,
+            breaks: 1,
+        }
+    }
+
+    pub(crate) fn sample() -> Checkpoint {
+        let v = |a: f64| Vector3::new(a, -a / 3.0, a * 1e-17);
+        Checkpoint {
+            scene: "name = \"é\"\n".into(),
+            step: 1234,
+            bonds_initial: 4,
+            builds: 7,
+            max_err: 3.5e-6,
+            wall_seconds: 0.125,
+            thermo_len: 999,
+            dump_len: 0,
+            first: ledger(0),
+            last: ledger(1200),
+            pos: vec![v(1.0), v(2.0)],
+            vel: vec![v(0.1), v(-7.0)],
+            force: vec![v(1e10), v(-1e10)],
+            at_build: vec![v(0.9), v(2.1)],
+            bonds: vec![BondPair { i: 0, j: 1 }],
+            broken: vec![BrokenBond {
+                bond: BondPair { i: 1, j: 0 },
+                step: 17,
+                length: 1.5000000000000002,
+                energy: 0.7,
+            }],
+        }
+    }
+
+    #[test]
+    fn round_trip_is_exact() {
+        let ck = sample();
+        let back = Checkpoint::from_bytes(&ck.to_bytes()).unwrap();
+        assert_eq!(back, ck);
+        assert_eq!(back.last.bond.to_bits(), (-0.0f64).to_bits());
+    }
+
+    #[test]
+    fn damage_is_refused_with_its_reason() {
+        let bytes = sample().to_bytes();
+        let mut flipped = bytes.clone();
+        flipped[HEADER + 20] ^= 1;
+        assert!(Checkpoint::from_bytes(&flipped)
+            .unwrap_err()
+            .contains("checksum"));
+        for cut in [0, 5, HEADER - 1, HEADER + 3, bytes.len() - 1] {
+            let e = Checkpoint::from_bytes(&bytes[..cut]).unwrap_err();
+            assert!(
+                e.contains("truncated") || e.contains("not a checkpoint"),
+                "{cut}: {e}"
+            );
+        }
+        let mut v2 = bytes.clone();
+        v2[8] = 2;
+        assert!(Checkpoint::from_bytes(&v2)
+            .unwrap_err()
+            .contains("version 2"));
+    }
+
+    #[test]
+    fn fnv1a_matches_the_published_vectors() {
+        // From the FNV reference test suite: "" and "a".
+        assert_eq!(fnv1a(b""), 0xcbf29ce484222325);
+        assert_eq!(fnv1a(b"a"), 0xaf63dc4c8601ec8c);
+    }
+}

@@ -20,9 +20,12 @@ impl Error {
         }
     }
 
-    /// An input error for `field`: `"{field}: {msg}"`.
+    /// An input error for `field`: `"{field}: {msg}"`, or `"{field} = …"` when `msg`
+    /// starts by quoting the value (`"= -1: must be > 0"`).
     pub fn field(field: impl fmt::Display, msg: impl fmt::Display) -> Self {
-        Error::Input(format!("{field}: {msg}"))
+        let msg = msg.to_string();
+        let sep = if msg.starts_with('=') { " " } else { ": " };
+        Error::Input(format!("{field}{sep}{msg}"))
     }
 
     /// A run error from an I/O failure on `path`.

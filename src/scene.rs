@@ -226,6 +226,18 @@ impl Scene {
             (None, Some(t)) => positive("run.end_time", t)?,
             (Some(_), None) => {}
         }
+        if self.steps() == 0 {
+            return Err(match r.end_time {
+                Some(t) => Error::field(
+                    "run.end_time",
+                    format!(
+                        "= {t}: less than half a step of dt = {}; nothing to run",
+                        r.dt
+                    ),
+                ),
+                None => Error::field("run.steps", "= 0: must be ≥ 1"),
+            });
+        }
         if r.thermo_every == 0 {
             return Err(Error::field(
                 "run.thermo_every",
@@ -248,10 +260,10 @@ impl Scene {
         for (k, b) in self.bodies.iter().enumerate() {
             let at = format!("body[{k}]");
             for (axis, v) in ["x", "y", "z"].iter().zip(b.center) {
-                finite(&format!("{at}.center.{axis}"), v)?;
+                within_reach(&format!("{at}.center.{axis}"), v, "coordinates", "σ")?;
             }
             for (axis, v) in ["x", "y", "z"].iter().zip(b.velocity) {
-                finite(&format!("{at}.velocity.{axis}"), v)?;
+                within_reach(&format!("{at}.velocity.{axis}"), v, "velocities", "σ/τ")?;
             }
             finite(&format!("{at}.temperature"), b.temperature)?;
             if b.temperature < 0.0 {
@@ -266,9 +278,15 @@ impl Scene {
         // Bytes a particle costs during a run: state, neighbour list, bonds and scratch,
         // generously rounded up from the measured peak resident size.
         let bytes_per_particle = 600.0;
+        if estimate > u32::MAX as f64 / 2.0 {
+            return Err(Error::field(
+                "body",
+                format!("about {estimate:.3e} particles, more than the 2^31 the engine can index; make the bodies smaller"),
+            ));
+        }
         let need = estimate * bytes_per_particle;
         let have = available_memory();
-        if estimate > u32::MAX as f64 / 2.0 || need > have {
+        if need > have {
             return Err(Error::field(
                 "body",
                 format!(
@@ -343,6 +361,24 @@ fn finite(field: &str, v: f64) -> Result<(), Error> {
     }
 }
 
+/// Coordinates (σ) and velocities (σ/τ) are kept within ±1e6 of zero: there f64 still
+/// resolves 1e-10 σ, the neighbour grid stays small and kinetic energies cannot overflow.
+fn within_reach(field: &str, v: f64, what: &str, unit: &str) -> Result<(), Error> {
+    finite(field, v)?;
+    let reach = 1e6;
+    if v.abs() <= reach {
+        Ok(())
+    } else {
+        Err(Error::field(
+            field,
+            format!(
+                "= {}: out of range; keep {what} within ±{reach:e} {unit}",
+                crate::io::float(v)
+            ),
+        ))
+    }
+}
+
 fn positive(field: &str, v: f64) -> Result<(), Error> {
     finite(field, v)?;
     if v > 0.0 {
@@ -396,7 +432,12 @@ fn validate_shape(at: &str, shape: &Shape) -> Result<(), Error> {
             }
             for (p, x) in positions.iter().enumerate() {
                 for (axis, v) in ["x", "y", "z"].iter().zip(x) {
-                    finite(&format!("{at}.positions[{p}].{axis}"), *v)?;
+                    within_reach(
+                        &format!("{at}.positions[{p}].{axis}"),
+                        *v,
+                        "coordinates",
+                        "σ",
+                    )?;
                 }
             }
             if let Some(v) = velocities {
@@ -412,7 +453,12 @@ fn validate_shape(at: &str, shape: &Shape) -> Result<(), Error> {
                 }
                 for (p, x) in v.iter().enumerate() {
                     for (axis, c) in ["x", "y", "z"].iter().zip(x) {
-                        finite(&format!("{at}.velocities[{p}].{axis}"), *c)?;
+                        within_reach(
+                            &format!("{at}.velocities[{p}].{axis}"),
+                            *c,
+                            "velocities",
+                            "σ/τ",
+                        )?;
                     }
                 }
             }

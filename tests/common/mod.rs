@@ -1,0 +1,59 @@
+//! Helpers shared by the run-folder tests.
+#![allow(dead_code)]
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use hvi_dem::run::{run, RunOptions, Summary};
+use hvi_dem::scene::Scene;
+
+/// The binary under test.
+pub const BIN: &str = env!("CARGO_BIN_EXE_hvi-dem");
+
+/// A scene of the corpus's good folder.
+pub fn scene_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/scenes/good")
+        .join(name)
+}
+
+pub fn scene(name: &str) -> Scene {
+    Scene::load(&scene_path(name)).unwrap()
+}
+
+/// A fresh, empty scratch folder for one test.
+pub fn scratch(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hvi-{tag}-{}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `DIR.partial` of run folder `DIR`.
+pub fn partial(out: &Path) -> PathBuf {
+    let mut s = out.as_os_str().to_owned();
+    s.push(".partial");
+    PathBuf::from(s)
+}
+
+/// Run `scene` uninterrupted into `out`.
+pub fn reference(scene: &Scene, out: &Path) -> Summary {
+    run(scene, out, &RunOptions::default()).unwrap()
+}
+
+/// Assert two finished run folders hold byte-identical thermo tables and dumps.
+pub fn assert_same_output(a: &Path, b: &Path) {
+    for f in ["thermo.tsv", "dump.lammpstrj"] {
+        let (x, y) = (fs::read(a.join(f)), fs::read(b.join(f)));
+        let (x, y) = (x.unwrap(), y.unwrap());
+        assert!(!x.is_empty(), "{f} is empty");
+        assert!(
+            x == y,
+            "{f} differs between {} ({} bytes) and {} ({} bytes)",
+            a.display(),
+            x.len(),
+            b.display(),
+            y.len()
+        );
+    }
+}

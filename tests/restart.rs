@@ -1,0 +1,140 @@
+//! Checkpoint and restart: a run split into legs writes exactly the bytes of one that
+//! never stopped; damaged checkpoints are refused with their reason and an older good
+//! one is used.
+
+mod common;
+
+use std::fs;
+
+use common::*;
+use hvi_dem::checkpoint;
+use hvi_dem::run::{resume, run, RunOptions};
+
+fn stop_at(step: u64) -> RunOptions {
+    RunOptions {
+        stop_after: Some(step),
+        ..Default::default()
+    }
+}
+
+#[test]
+fn split_runs_are_byte_identical_to_an_unbroken_one() {
+    let dir = scratch("restart-split");
+    // 600 steps, thermo every 10, dumps every 50, checkpoints every 100: legs end off
+    // every schedule, bonds break and the neighbour list is rebuilt within each leg.
+    let scene = scene("small_impact.toml");
+    let full = reference(&scene, &dir.join("full"));
+    assert!(full.bonds_broken > 0 && full.neighbor_builds > 2);
+
+    let two = dir.join("two");
+    let s = run(&scene, &two, &stop_at(333)).unwrap();
+    assert!(!s.complete && s.steps_done == 333);
+    assert!(!two.exists() && partial(&two).is_dir());
+    let s = resume(&two, &RunOptions::default()).unwrap();
+    assert!(s.complete && !partial(&two).exists());
+    assert_same_output(&dir.join("full"), &two);
+    assert_eq!(s.last, full.last);
+    assert_eq!(s.max_relative_ledger_error, full.max_relative_ledger_error);
+    assert_eq!(s.neighbor_builds, full.neighbor_builds);
+    assert_eq!(s.bonds_broken, full.bonds_broken);
+    assert!(!two.join("checkpoints").exists());
+
+    // Three legs, the second resumed through the DIR.partial name.
+    let three = dir.join("three");
+    run(&scene, &three, &stop_at(1)).unwrap();
+    resume(&partial(&three), &stop_at(401)).unwrap();
+    resume(&three, &RunOptions::default()).unwrap();
+    assert_same_output(&dir.join("full"), &three);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_damaged_newest_checkpoint_falls_back_to_the_older_one() {
+    let dir = scratch("restart-fallback");
+    let scene = scene("small_impact.toml");
+    reference(&scene, &dir.join("full"));
+    let out = dir.join("run");
+    run(&scene, &out, &stop_at(333)).unwrap();
+    let staging = partial(&out);
+    let newest = checkpoint::path(&staging, 333);
+    assert!(checkpoint::path(&staging, 300).exists() && newest.exists());
+    let mut bytes = fs::read(&newest).unwrap();
+    let mid = bytes.len() / 2;
+    bytes[mid] ^= 0x10;
+    fs::write(&newest, bytes).unwrap();
+    resume(&out, &RunOptions::default()).unwrap();
+    assert_same_output(&dir.join("full"), &out);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn unusable_checkpoints_are_refused_with_their_reasons() {
+    let dir = scratch("restart-refuse");
+    let scene = scene("small_impact.toml");
+    let out = dir.join("run");
+    run(&scene, &out, &stop_at(50)).unwrap();
+    let staging = partial(&out);
+    let (at0, at50) = (
+        checkpoint::path(&staging, 0),
+        checkpoint::path(&staging, 50),
+    );
+    let b = fs::read(&at50).unwrap();
+    fs::write(&at50, &b[..b.len() - 100]).unwrap();
+    let mut b = fs::read(&at0).unwrap();
+    b[8] = 9;
+    fs::write(&at0, b).unwrap();
+    let e = resume(&out, &RunOptions::default()).unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    let msg = e.to_string();
+    assert!(!msg.contains('\n'), "{msg}");
+    assert!(msg.contains("no usable checkpoint"), "{msg}");
+    assert!(
+        msg.contains("step-000000000050.ckpt refused: truncated"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains(
+            "step-000000000000.ckpt refused: format version 9; this build reads version 1 only"
+        ),
+        "{msg}"
+    );
+    fs::write(&at50, b"HVIDEMCK").unwrap();
+    fs::write(&at0, b"not even close").unwrap();
+    let msg = resume(&out, &RunOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("not a checkpoint"), "{msg}");
+    assert!(msg.contains("truncated: 8 bytes"), "{msg}");
+    // The folder is left as it was for inspection.
+    assert!(staging.join("thermo.tsv").exists() && !out.exists());
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn resume_and_rerun_say_what_is_there() {
+    let dir = scratch("restart-folders");
+    let scene = scene("small_impact.toml");
+    let done = dir.join("done");
+    reference(&scene, &done);
+    let msg = resume(&done, &RunOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("the run there is finished") && msg.ends_with("nothing to resume"),
+        "{msg}"
+    );
+    let msg = resume(&dir.join("nowhere"), &RunOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("no such run folder"), "{msg}");
+    // A new run over an unfinished one must not silently destroy its checkpoints.
+    let half = dir.join("half");
+    run(&scene, &half, &stop_at(10)).unwrap();
+    let e = run(&scene, &half, &RunOptions::default()).unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    assert!(e
+        .to_string()
+        .contains("holds an unfinished run; continue it with `hvi-dem resume"));
+    assert!(checkpoint::path(&partial(&half), 10).exists());
+    fs::remove_dir_all(&dir).unwrap();
+}

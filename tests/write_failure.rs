@@ -1,0 +1,56 @@
+//! A write that fails mid-run (the file-size limit makes every write past it fail with
+//! EFBIG, as a full disk does with ENOSPC) stops the run with a one-line error and keeps
+//! the last good checkpoint; once the cause is gone, `resume` finishes the run with the
+//! bytes of one that never failed. (`/dev/full` itself is exercised in `io::atomic`.)
+
+mod common;
+
+use std::fs;
+use std::process::Command;
+
+use common::*;
+use hvi_dem::checkpoint;
+
+#[test]
+fn a_failed_write_keeps_the_last_checkpoint_and_resume_recovers() {
+    let dir = scratch("write-failure");
+    let path = scene_path("tiny_impact_long.toml");
+    let scene = common::scene("tiny_impact_long.toml");
+    reference(&scene, &dir.join("full"));
+    let dump_len = fs::metadata(dir.join("full/dump.lammpstrj")).unwrap().len();
+    let out = dir.join("run");
+    // 150 blocks of 512 bytes (POSIX sh): less than the dump needs, more than a
+    // checkpoint. SIGXFSZ is ignored so the write returns an error instead.
+    let limit = 150 * 512;
+    assert!(dump_len > 2 * limit);
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg("trap '' XFSZ; ulimit -f 150; exec \"$0\" \"$@\"")
+        .arg(BIN)
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(err.matches('\n').count(), 1, "not one line: {err}");
+    assert!(err.starts_with("error: "), "{err}");
+    assert!(err.contains("File too large"), "{err}");
+    assert!(err.contains("its last checkpoint (step "), "{err}");
+    assert!(!out.exists(), "a failed run looks finished");
+    let staging = partial(&out);
+    let (_, ck) = checkpoint::latest(&staging).unwrap();
+    assert!(ck.step > 0, "no checkpoint after step 0 survived");
+    let kept = format!("its last checkpoint (step {}) is kept in", ck.step);
+    assert!(err.contains(&kept), "{err}");
+    assert!(fs::read_dir(checkpoint::folder(&staging))
+        .unwrap()
+        .all(|e| !e.unwrap().file_name().to_string_lossy().ends_with(".tmp")));
+
+    let o = Command::new(BIN).arg("resume").arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_same_output(&dir.join("full"), &out);
+    fs::remove_dir_all(&dir).unwrap();
+}

@@ -139,7 +139,7 @@ pub fn read_frames(r: impl BufRead, origin: &str) -> Result<Vec<Frame>, String> 
             })
             .collect::<Result<_, _>>()?;
         let tcol = col("type");
-        let mut rows: Vec<(u64, u32, [f64; 3], [f64; 3])> = Vec::with_capacity(n.min(1 << 24));
+        let mut rows: Vec<(u64, u32, [f64; 3], [f64; 3])> = Vec::with_capacity(n.min(1 << 16));
         for _ in 0..n {
             let (k, s) = next("an atom row")?;
             let f: Vec<&str> = s.split_whitespace().collect();

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use crate::forces::{bond_forces, contact_forces, Potential};
+use crate::forces::{apply_bond, bond_forces, contact_forces, Potential};
 use crate::model::{bond_rsq, Bond, BreakRule, Contact, Material, Nominations};
 use crate::neighbor::NeighborList;
 use crate::system::{BrokenBond, System};
@@ -62,7 +62,7 @@ impl Engine {
             breaking_now: Vec::new(),
         };
         engine.nl.build(&engine.sys.pos);
-        engine.compute_forces(true);
+        engine.compute_forces(true, false);
         engine
     }
 
@@ -86,7 +86,7 @@ impl Engine {
         engine.nl.build(at_build);
         engine.nl.builds = builds;
         engine.step = step;
-        engine.compute_forces(true);
+        engine.compute_forces(true, false);
         engine
     }
 
@@ -103,86 +103,79 @@ impl Engine {
     pub fn step(&mut self, tally: bool) -> usize {
         let dtfm = 0.5 * self.dt / self.sys.mass;
         let dt = self.dt;
-        for ((x, v), f) in self
-            .sys
-            .pos
-            .iter_mut()
-            .zip(self.sys.vel.iter_mut())
-            .zip(&self.sys.force)
-        {
+        let mut moved = false;
+        let sys = &mut self.sys;
+        for (i, ((x, v), f)) in sys.pos.iter_mut().zip(sys.vel.iter_mut()).zip(&sys.force).enumerate() {
             *v += f * dtfm;
             *x += *v * dt;
+            moved |= self.nl.moved_too_far(i, x);
         }
         self.step += 1;
-        let breaks = self.break_bonds();
-        if self.nl.needs_rebuild(&self.sys.pos) {
+        if moved {
             self.nl.build(&self.sys.pos);
         }
-        self.compute_forces(tally);
+        let breaks = self.compute_forces(tally, true);
         for (v, f) in self.sys.vel.iter_mut().zip(&self.sys.force) {
             *v += f * dtfm;
         }
         breaks
     }
 
-    /// Stage 3: remove the bonds the rule breaks, booking each one's energy `φ_b(r)` at its
-    /// current length into the broken-bond ledger.
-    fn break_bonds(&mut self) -> usize {
-        let (Some(breaking), Some(bond)) = (self.breaking, self.bond) else {
-            return 0;
-        };
-        let cutsq = breaking.r_cut * breaking.r_cut;
-        self.candidates.clear();
-        for (k, &b) in self.sys.bonds.iter().enumerate() {
-            let (_, rsq) = bond_rsq(&self.sys.pos, b);
-            if rsq > cutsq {
-                self.candidates.push((k as u32, rsq));
-            }
-        }
-        if self.candidates.is_empty() {
-            return 0;
-        }
-        breaking.rule.select(
-            &self.sys.bonds,
-            &self.candidates,
-            self.sys.len(),
-            &mut self.nominations,
-            &mut self.breaking_now,
-        );
-        for &k in &self.breaking_now {
-            let b = self.sys.bonds[k as usize];
-            let (_, rsq) = bond_rsq(&self.sys.pos, b);
-            let length = rsq.sqrt();
-            self.sys.broken.push(BrokenBond {
-                bond: b,
-                step: self.step,
-                length,
-                energy: bond.energy(length),
-            });
-        }
-        let mut next = self.breaking_now.iter().peekable();
-        let mut k = 0u32;
-        self.sys.bonds.retain(|_| {
-            let gone = next.next_if_eq(&&k).is_some();
-            k += 1;
-            !gone
-        });
-        self.breaking_now.len()
-    }
-
-    /// Stage 5: forces at the current positions, energies when `tally`.
-    fn compute_forces(&mut self, tally: bool) {
+    /// Stages 3 and 5: forces at the current positions (energies when `tally`), and, when
+    /// `check_breaks`, the break check fused into the bond loop: over-stretched bonds are
+    /// set aside, the rule decides which break, the survivors' forces are applied and the
+    /// broken ones removed, each booking its energy `φ_b(r)` at its current length. No
+    /// force depends on a bond that breaks now, so this equals LAMMPS's break-then-force
+    /// order. Returns the number of bonds broken.
+    fn compute_forces(&mut self, tally: bool, check_breaks: bool) -> usize {
         let sys = &mut self.sys;
         sys.force.iter_mut().for_each(|f| *f = Vector3::zeros());
         let contact = contact_forces(&self.contact, &self.nl, &sys.pos, &mut sys.force, tally);
-        let bond = match self.bond {
-            Some(bond) => bond_forces(&bond, &sys.bonds, &sys.pos, &mut sys.force, tally),
-            None => 0.0,
-        };
+        let mut bond_energy = 0.0;
+        let mut breaks = 0;
+        if let Some(bond) = self.bond {
+            let defer_sq = match (check_breaks, self.breaking) {
+                (true, Some(b)) => b.r_cut * b.r_cut,
+                _ => f64::INFINITY,
+            };
+            self.candidates.clear();
+            bond_energy = bond_forces(&bond, &sys.bonds, &sys.pos, &mut sys.force, tally, defer_sq, &mut self.candidates);
+            if let (false, Some(breaking)) = (self.candidates.is_empty(), self.breaking) {
+                breaking.rule.select(&sys.bonds, &self.candidates, sys.pos.len(), &mut self.nominations, &mut self.breaking_now);
+                let mut gone = self.breaking_now.iter().peekable();
+                for &(k, _) in &self.candidates {
+                    if gone.next_if_eq(&&k).is_none() {
+                        bond_energy += apply_bond(&bond, sys.bonds[k as usize], &sys.pos, &mut sys.force, tally);
+                    }
+                }
+                breaks = self.remove_broken(&bond);
+            }
+        }
         if tally {
-            self.potential = Potential { contact, bond };
+            self.potential = Potential { contact, bond: bond_energy };
             self.potential_step = self.step;
         }
+        breaks
+    }
+
+    /// Remove the bonds in `breaking_now` (ascending indices), keeping the order of the
+    /// rest as LAMMPS's shift-down removal does, and book each one's energy.
+    fn remove_broken(&mut self, bond: &Bond) -> usize {
+        let sys = &mut self.sys;
+        for &k in &self.breaking_now {
+            let b = sys.bonds[k as usize];
+            let (_, rsq) = bond_rsq(&sys.pos, b);
+            let length = rsq.sqrt();
+            sys.broken.push(BrokenBond { bond: b, step: self.step, length, energy: bond.energy(length) });
+        }
+        let mut gone = self.breaking_now.iter().peekable();
+        let mut k = 0u32;
+        sys.bonds.retain(|_| {
+            let broken = gone.next_if_eq(&&k).is_some();
+            k += 1;
+            !broken
+        });
+        self.breaking_now.len()
     }
 
     /// The contact term in use.

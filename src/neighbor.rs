@@ -1,6 +1,6 @@
 //! Neighbour finding: a cell list feeding a half Verlet list with a skin.
 //!
-//! Every pair within `r_eq + skin` is listed once (as `j > i` under `i`). The list stays
+//! Every pair within `r_eq + skin` is listed once, under one of its two particles. The list stays
 //! valid until some particle has moved more than `skin / 2` since the build, because then
 //! no unlisted pair can have come within `r_eq`. A bond break never forces a rebuild:
 //! bonded pairs are ordinary pairs for the contact term.
@@ -23,6 +23,10 @@ pub struct NeighborList {
     cell_start: Vec<u32>,
     by_cell: Vec<u32>,
     cell_of: Vec<u32>,
+    slot_of: Vec<u32>,
+    cell_fill: Vec<u32>,
+    /// Positions in cell order, for contiguous scans.
+    binned: Vec<Vector3<f64>>,
     /// Number of builds so far.
     pub builds: u64,
 }
@@ -37,7 +41,8 @@ impl NeighborList {
         }
     }
 
-    /// Partners `j > i` of particle `i` within the listing radius at the last build.
+    /// Partners of particle `i` within the listing radius at the last build (each pair
+    /// appears under one of its two particles).
     #[inline]
     pub fn partners(&self, i: usize) -> &[u32] {
         &self.list[self.start[i] as usize..self.start[i + 1] as usize]
@@ -54,21 +59,19 @@ impl NeighborList {
         self.list.len()
     }
 
-    /// True when some particle moved more than `skin / 2` since the last build (or there
-    /// was none).
-    pub fn needs_rebuild(&self, pos: &[Vector3<f64>]) -> bool {
-        if self.at_build.len() != pos.len() {
-            return true;
-        }
-        let limit = 0.25 * self.skin * self.skin;
-        pos.iter()
-            .zip(&self.at_build)
-            .any(|(x, x0)| (x - x0).norm_squared() > limit)
+    /// True when particle `i`, now at `x`, has moved more than `skin / 2` since the last
+    /// build (or there was none), so the list must be rebuilt.
+    #[inline]
+    pub fn moved_too_far(&self, i: usize, x: &Vector3<f64>) -> bool {
+        self.at_build.get(i).is_none_or(|x0| (x - x0).norm_squared() > 0.25 * self.skin * self.skin)
     }
 
-    /// Rebuild from `pos` in O(N): bin particles into cubic cells at least `radius` wide
-    /// (wider when the particles are spread thin, so that cells never outnumber 2N), then
-    /// list pairs from each particle's own and 26 neighbouring cells.
+    /// Rebuild from `pos` in O(N). Particles are binned into cubic cells at least
+    /// `radius` wide (wider when they are spread thin, so that cells never outnumber 2N)
+    /// with a counting sort, and their positions copied in cell order so that each cell is
+    /// scanned from contiguous memory. Each pair is found once: from a particle's own cell
+    /// (partners later in that cell) and its 13 forward neighbour cells. The result is a
+    /// pure function of `pos`.
     pub fn build(&mut self, pos: &[Vector3<f64>]) {
         let n = pos.len();
         self.builds += 1;
@@ -76,8 +79,8 @@ impl NeighborList {
         self.at_build.extend_from_slice(pos);
         self.start.clear();
         self.list.clear();
+        self.start.push(0);
         if n == 0 {
-            self.start.push(0);
             return;
         }
         let (lo, hi) = bounds(pos);
@@ -88,14 +91,10 @@ impl NeighborList {
         let ncell = dims.x * dims.y * dims.z;
         let cell_index = |x: &Vector3<f64>| {
             let c = ((x - lo) / size).map(|v| v as usize);
-            let c = Vector3::new(
-                c.x.min(dims.x - 1),
-                c.y.min(dims.y - 1),
-                c.z.min(dims.z - 1),
-            );
+            let c = Vector3::new(c.x.min(dims.x - 1), c.y.min(dims.y - 1), c.z.min(dims.z - 1));
             ((c.z * dims.y + c.y) * dims.x + c.x) as u32
         };
-        // Counting sort of particles by cell.
+        // Counting sort of particles by cell; `slot_of[i]` is i's place in cell order.
         self.cell_of.clear();
         self.cell_of.extend(pos.iter().map(cell_index));
         self.cell_start.clear();
@@ -106,37 +105,59 @@ impl NeighborList {
         for c in 0..ncell {
             self.cell_start[c + 1] += self.cell_start[c];
         }
-        let mut fill = self.cell_start.clone();
         self.by_cell.clear();
         self.by_cell.resize(n, 0);
-        for (i, &c) in self.cell_of.iter().enumerate() {
-            self.by_cell[fill[c as usize] as usize] = i as u32;
-            fill[c as usize] += 1;
+        self.slot_of.clear();
+        self.slot_of.resize(n, 0);
+        self.binned.clear();
+        self.binned.resize(n, Vector3::zeros());
+        {
+            let fill = &mut self.cell_fill;
+            fill.clear();
+            fill.extend_from_slice(&self.cell_start[..ncell]);
+            for (i, &c) in self.cell_of.iter().enumerate() {
+                let slot = fill[c as usize] as usize;
+                fill[c as usize] += 1;
+                self.by_cell[slot] = i as u32;
+                self.slot_of[i] = slot as u32;
+                self.binned[slot] = pos[i];
+            }
         }
         let rsq_max = self.radius * self.radius;
-        self.start.push(0);
         for i in 0..n {
+            let xi = pos[i];
             let c = self.cell_of[i] as usize;
             let (cx, cy, cz) = (c % dims.x, (c / dims.x) % dims.y, c / (dims.x * dims.y));
-            for z in cz.saturating_sub(1)..(cz + 2).min(dims.z) {
-                for y in cy.saturating_sub(1)..(cy + 2).min(dims.y) {
-                    for x in cx.saturating_sub(1)..(cx + 2).min(dims.x) {
-                        let cell = (z * dims.y + y) * dims.x + x;
-                        let members = &self.by_cell
-                            [self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize];
-                        for &j in members {
-                            if j as usize > i && (pos[i] - pos[j as usize]).norm_squared() < rsq_max
-                            {
-                                self.list.push(j);
-                            }
-                        }
-                    }
+            // Own cell: the partners after i in cell order.
+            let own_end = self.cell_start[c + 1] as usize;
+            scan(&self.binned, &self.by_cell, self.slot_of[i] as usize + 1, own_end, xi, rsq_max, &mut self.list);
+            // The 13 forward cells: (dz, dy, dx) lexicographically greater than (0, 0, 0).
+            for (dz, dy, dx) in forward_cells() {
+                let (x, y, z) = (cx as isize + dx, cy as isize + dy, cz as isize + dz);
+                if x < 0 || y < 0 || x >= dims.x as isize || y >= dims.y as isize || z >= dims.z as isize {
+                    continue;
                 }
+                let cell = (z as usize * dims.y + y as usize) * dims.x + x as usize;
+                let (a, b) = (self.cell_start[cell] as usize, self.cell_start[cell + 1] as usize);
+                scan(&self.binned, &self.by_cell, a, b, xi, rsq_max, &mut self.list);
             }
-            // Ascending partners: a deterministic order that does not depend on binning.
-            let s = *self.start.last().unwrap() as usize;
-            self.list[s..].sort_unstable();
             self.start.push(self.list.len() as u32);
+        }
+    }
+}
+
+/// The 13 neighbour-cell offsets `(dz, dy, dx)` lexicographically after `(0, 0, 0)`: with
+/// the own cell, each pair of cells is visited once.
+fn forward_cells() -> impl Iterator<Item = (isize, isize, isize)> {
+    (0..=1).flat_map(|dz| (-1..=1).flat_map(move |dy| (-1..=1).map(move |dx| (dz, dy, dx)))).filter(|&o| o > (0, 0, 0))
+}
+
+/// Append to `list` the particles in cell-order slots `a..b` within `sqrt(rsq_max)` of `xi`.
+#[inline]
+fn scan(binned: &[Vector3<f64>], by_cell: &[u32], a: usize, b: usize, xi: Vector3<f64>, rsq_max: f64, list: &mut Vec<u32>) {
+    for (x, &j) in binned[a..b].iter().zip(&by_cell[a..b]) {
+        if (xi - x).norm_squared() < rsq_max {
+            list.push(j);
         }
     }
 }
@@ -176,14 +197,14 @@ mod tests {
         for i in 0..pos.len() {
             for j in i + 1..pos.len() {
                 let within = (pos[i] - pos[j]).norm_squared() < 1.42 * 1.42;
-                assert_eq!(within, nl.partners(i).contains(&(j as u32)), "pair {i} {j}");
+                let listed = nl.partners(i).contains(&(j as u32)) as usize + nl.partners(j).contains(&(i as u32)) as usize;
+                assert_eq!(within as usize, listed, "pair {i} {j}");
                 brute += within as usize;
             }
         }
         assert_eq!(brute, nl.pair_count());
-        assert!(!nl.needs_rebuild(&pos));
-        let mut moved = pos.clone();
-        moved[17].x += 0.151;
-        assert!(nl.needs_rebuild(&moved));
+        assert!(!nl.moved_too_far(17, &pos[17]));
+        assert!(nl.moved_too_far(17, &(pos[17] + Vector3::new(0.151, 0.0, 0.0))));
+        assert!(!nl.moved_too_far(17, &(pos[17] + Vector3::new(0.149, 0.0, 0.0))));
     }
 }

@@ -34,13 +34,15 @@ pub fn contact_forces(
             let j = j as usize;
             let d = xi - pos[j];
             let rsq = d.x * d.x + d.y * d.y + d.z * d.z;
-            if rsq < cutsq {
-                let fpair = contact.force_over_r(rsq);
-                fi += d * fpair;
-                force[j] -= d * fpair;
-                if tally {
-                    energy += contact.energy_sq(rsq);
-                }
+            // Lattice neighbours sit at r_eq ± thermal noise, half of them just inside the
+            // cutoff: a branch here would mispredict half the time. So every listed pair is
+            // evaluated and those at or beyond the cutoff are multiplied by an exact zero.
+            let inside = rsq < cutsq;
+            let fpair = contact.force_over_r(rsq) * f64::from(u8::from(inside));
+            fi += d * fpair;
+            force[j] -= d * fpair;
+            if tally && inside {
+                energy += contact.energy_sq(rsq);
             }
         }
         force[i] += fi;
@@ -68,14 +70,16 @@ pub fn bond_forces(
         let (d, rsq) = bond_rsq(pos, b);
         if rsq > defer_sq {
             deferred.push((k as u32, rsq));
-        } else if bond.is_stretched(rsq) {
+        } else {
+            // No branch on `r > r_eq` (bonds sit at r_eq ± noise, so it would mispredict
+            // half the time): a compressed bond gets the exact zero of `max(r − r_eq, 0)`.
             energy += apply(bond, b, d, rsq, force, tally);
         }
     }
     energy
 }
 
-/// Apply one bond's force (it must be stretched); its energy when `tally`.
+/// Apply one bond's force (zero unless stretched); its energy when `tally`.
 pub fn apply_bond(bond: &Bond, b: BondPair, pos: &[Vector3<f64>], force: &mut [Vector3<f64>], tally: bool) -> f64 {
     let (d, rsq) = bond_rsq(pos, b);
     apply(bond, b, d, rsq, force, tally)

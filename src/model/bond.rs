@@ -23,7 +23,6 @@ pub struct Bond {
     kappa: f64,
     /// Rest length `r_eq` (σ).
     r0: f64,
-    r0sq: f64,
 }
 
 impl Bond {
@@ -32,7 +31,6 @@ impl Bond {
         Bond {
             kappa,
             r0,
-            r0sq: r0 * r0,
         }
     }
 
@@ -46,17 +44,12 @@ impl Bond {
         self.kappa
     }
 
-    /// True when the bond is stretched and so exerts a force.
-    #[inline]
-    pub fn is_stretched(&self, rsq: f64) -> bool {
-        rsq > self.r0sq
-    }
-
-    /// `F(r)/r` from the squared length, for a stretched bond: `−κ (r − r_eq) / r`.
+    /// `F(r)/r` from the squared length: `−κ max(r − r_eq, 0) / r` (an exact zero, of
+    /// either sign, when compressed).
     #[inline]
     pub fn force_over_r(&self, rsq: f64) -> f64 {
         let r = rsq.sqrt();
-        -self.kappa * (r - self.r0) / r
+        -self.kappa * (r - self.r0).max(0.0) / r
     }
 
     /// `φ_b(r)` (ε).
@@ -105,8 +98,9 @@ mod tests {
         assert_eq!(b.energy(0.8), 0.0);
         assert_eq!(b.force(0.8), 0.0);
         assert!(b.energy(r0 + 1e-9) < 1e-13);
-        assert!(!b.is_stretched(r0 * r0));
-        assert!(b.is_stretched((r0 + 1e-12) * (r0 + 1e-12)));
+        assert_eq!(b.force_over_r(r0 * r0), 0.0);
+        assert_eq!(b.force_over_r(0.9), 0.0);
+        assert!(b.force_over_r((r0 + 1e-6) * (r0 + 1e-6)) < 0.0);
     }
 
     #[test]

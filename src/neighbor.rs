@@ -153,13 +153,17 @@ fn forward_cells() -> impl Iterator<Item = (isize, isize, isize)> {
 }
 
 /// Append to `list` the particles in cell-order slots `a..b` within `sqrt(rsq_max)` of `xi`.
+/// Branch-free: every candidate is written at the end and kept only if it is within range
+/// (about one in seven is, so a branch would mispredict often).
 #[inline]
 fn scan(binned: &[Vector3<f64>], by_cell: &[u32], a: usize, b: usize, xi: Vector3<f64>, rsq_max: f64, list: &mut Vec<u32>) {
+    let mut len = list.len();
+    list.resize(len + (b - a), 0);
     for (x, &j) in binned[a..b].iter().zip(&by_cell[a..b]) {
-        if (xi - x).norm_squared() < rsq_max {
-            list.push(j);
-        }
+        list[len] = j;
+        len += usize::from((xi - x).norm_squared() < rsq_max);
     }
+    list.truncate(len);
 }
 
 /// Axis-aligned bounding box of `pos`.

@@ -80,13 +80,26 @@ pub fn bond_forces(
 }
 
 /// Apply one bond's force (zero unless stretched); its energy when `tally`.
-pub fn apply_bond(bond: &Bond, b: BondPair, pos: &[Vector3<f64>], force: &mut [Vector3<f64>], tally: bool) -> f64 {
+pub fn apply_bond(
+    bond: &Bond,
+    b: BondPair,
+    pos: &[Vector3<f64>],
+    force: &mut [Vector3<f64>],
+    tally: bool,
+) -> f64 {
     let (d, rsq) = bond_rsq(pos, b);
     apply(bond, b, d, rsq, force, tally)
 }
 
 #[inline]
-fn apply(bond: &Bond, b: BondPair, d: Vector3<f64>, rsq: f64, force: &mut [Vector3<f64>], tally: bool) -> f64 {
+fn apply(
+    bond: &Bond,
+    b: BondPair,
+    d: Vector3<f64>,
+    rsq: f64,
+    force: &mut [Vector3<f64>],
+    tally: bool,
+) -> f64 {
     let fbond = bond.force_over_r(rsq);
     force[b.i as usize] += d * fbond;
     force[b.j as usize] -= d * fbond;

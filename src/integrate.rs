@@ -105,7 +105,13 @@ impl Engine {
         let dt = self.dt;
         let mut moved = false;
         let sys = &mut self.sys;
-        for (i, ((x, v), f)) in sys.pos.iter_mut().zip(sys.vel.iter_mut()).zip(&sys.force).enumerate() {
+        for (i, ((x, v), f)) in sys
+            .pos
+            .iter_mut()
+            .zip(sys.vel.iter_mut())
+            .zip(&sys.force)
+            .enumerate()
+        {
             *v += f * dtfm;
             *x += *v * dt;
             moved |= self.nl.moved_too_far(i, x);
@@ -139,20 +145,43 @@ impl Engine {
                 _ => f64::INFINITY,
             };
             self.candidates.clear();
-            bond_energy = bond_forces(&bond, &sys.bonds, &sys.pos, &mut sys.force, tally, defer_sq, &mut self.candidates);
+            bond_energy = bond_forces(
+                &bond,
+                &sys.bonds,
+                &sys.pos,
+                &mut sys.force,
+                tally,
+                defer_sq,
+                &mut self.candidates,
+            );
             if let (false, Some(breaking)) = (self.candidates.is_empty(), self.breaking) {
-                breaking.rule.select(&sys.bonds, &self.candidates, sys.pos.len(), &mut self.nominations, &mut self.breaking_now);
+                breaking.rule.select(
+                    &sys.bonds,
+                    &self.candidates,
+                    sys.pos.len(),
+                    &mut self.nominations,
+                    &mut self.breaking_now,
+                );
                 let mut gone = self.breaking_now.iter().peekable();
                 for &(k, _) in &self.candidates {
                     if gone.next_if_eq(&&k).is_none() {
-                        bond_energy += apply_bond(&bond, sys.bonds[k as usize], &sys.pos, &mut sys.force, tally);
+                        bond_energy += apply_bond(
+                            &bond,
+                            sys.bonds[k as usize],
+                            &sys.pos,
+                            &mut sys.force,
+                            tally,
+                        );
                     }
                 }
                 breaks = self.remove_broken(&bond);
             }
         }
         if tally {
-            self.potential = Potential { contact, bond: bond_energy };
+            self.potential = Potential {
+                contact,
+                bond: bond_energy,
+            };
             self.potential_step = self.step;
         }
         breaks
@@ -166,7 +195,12 @@ impl Engine {
             let b = sys.bonds[k as usize];
             let (_, rsq) = bond_rsq(&sys.pos, b);
             let length = rsq.sqrt();
-            sys.broken.push(BrokenBond { bond: b, step: self.step, length, energy: bond.energy(length) });
+            sys.broken.push(BrokenBond {
+                bond: b,
+                step: self.step,
+                length,
+                energy: bond.energy(length),
+            });
         }
         let mut gone = self.breaking_now.iter().peekable();
         let mut k = 0u32;

@@ -11,6 +11,20 @@ use hvi_dem::run::{run, RunOptions};
 use hvi_dem::scene::{Scene, DEFAULT_SCENE};
 use hvi_dem::stability::{fastest_relative_speed, stability};
 
+/// Print a line to stdout. A closed pipe (`hvi-dem check x | head -1`) ends the program
+/// quietly instead of panicking; any other write error is reported.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($arg)*) {
+            if e.kind() != std::io::ErrorKind::BrokenPipe {
+                eprintln!("error: cannot write to stdout: {e}");
+            }
+            std::process::exit(if e.kind() == std::io::ErrorKind::BrokenPipe { 0 } else { 1 });
+        }
+    }};
+}
+
 #[derive(Parser)]
 #[command(
     name = "hvi-dem",
@@ -78,17 +92,21 @@ fn dispatch(command: Command) -> Result<(), Error> {
                 progress: std::io::stderr().is_terminal(),
             };
             let s = run(&scene, &out, &opts)?;
-            println!(
+            say!(
                 "scene {}: {} particles, {} bonds, {} steps of dt = {}",
-                s.scene, s.particles, s.bonds_initial, s.steps, s.dt
+                s.scene,
+                s.particles,
+                s.bonds_initial,
+                s.steps,
+                s.dt
             );
-            println!("bonds broken: {} ({} left)", s.bonds_broken, s.bonds_final);
-            println!(
+            say!("bonds broken: {} ({} left)", s.bonds_broken, s.bonds_final);
+            say!(
                 "relative ledger error: final {:.3e}, max {:.3e}",
                 s.last.relative_error(&s.initial),
                 s.max_relative_ledger_error
             );
-            println!(
+            say!(
                 "wall time {:.2} s, {:.3e} atom-steps/s; output in {}",
                 s.wall_seconds,
                 s.atom_steps_per_second,
@@ -102,7 +120,7 @@ fn dispatch(command: Command) -> Result<(), Error> {
                     "scene: say which scene to print: --default".into(),
                 ));
             }
-            print!("{DEFAULT_SCENE}");
+            say!("{}", DEFAULT_SCENE.trim_end());
             Ok(())
         }
         Command::Check { scene } => {
@@ -110,7 +128,7 @@ fn dispatch(command: Command) -> Result<(), Error> {
             let sys = scene.build()?;
             let st = stability(&scene.material, fastest_relative_speed(&sys.vel));
             let dt = scene.run.dt;
-            println!(
+            say!(
                 "scene {}: {} particles, {} bonds, {} bodies",
                 scene.name,
                 sys.len(),
@@ -119,20 +137,20 @@ fn dispatch(command: Command) -> Result<(), Error> {
             );
             for (k, name) in sys.body_names.iter().enumerate() {
                 let n = sys.body.iter().filter(|&&b| b as usize == k).count();
-                println!("  body[{k}] {name}: {n} particles");
+                say!("  body[{k}] {name}: {n} particles");
             }
-            println!("memory estimate: {:.1} MB", sys.len() as f64 * 600.0 / 1e6);
-            println!(
+            say!("memory estimate: {:.1} MB", sys.len() as f64 * 600.0 / 1e6);
+            say!(
                 "stability: v_rel = {:.4} σ/τ, r_min = {:.4} σ, ω_bond = {:.3}, ω_contact = {:.3} (1/τ)",
                 st.v_rel, st.r_min, st.omega_bond, st.omega_contact
             );
-            println!(
+            say!(
                 "dt = {dt}: hard bound {:.4e}, accuracy bound {:.4e} ({})",
                 st.dt_hard,
                 st.dt_accurate,
                 verdict(dt, &st)
             );
-            println!(
+            say!(
                 "steps: {} (simulated time {} τ)",
                 scene.steps(),
                 scene.steps() as f64 * dt

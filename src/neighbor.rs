@@ -63,7 +63,9 @@ impl NeighborList {
     /// build (or there was none), so the list must be rebuilt.
     #[inline]
     pub fn moved_too_far(&self, i: usize, x: &Vector3<f64>) -> bool {
-        self.at_build.get(i).is_none_or(|x0| (x - x0).norm_squared() > 0.25 * self.skin * self.skin)
+        self.at_build
+            .get(i)
+            .is_none_or(|x0| (x - x0).norm_squared() > 0.25 * self.skin * self.skin)
     }
 
     /// Rebuild from `pos` in O(N). Particles are binned into cubic cells at least
@@ -91,7 +93,11 @@ impl NeighborList {
         let ncell = dims.x * dims.y * dims.z;
         let cell_index = |x: &Vector3<f64>| {
             let c = ((x - lo) / size).map(|v| v as usize);
-            let c = Vector3::new(c.x.min(dims.x - 1), c.y.min(dims.y - 1), c.z.min(dims.z - 1));
+            let c = Vector3::new(
+                c.x.min(dims.x - 1),
+                c.y.min(dims.y - 1),
+                c.z.min(dims.z - 1),
+            );
             ((c.z * dims.y + c.y) * dims.x + c.x) as u32
         };
         // Counting sort of particles by cell; `slot_of[i]` is i's place in cell order.
@@ -130,16 +136,40 @@ impl NeighborList {
             let (cx, cy, cz) = (c % dims.x, (c / dims.x) % dims.y, c / (dims.x * dims.y));
             // Own cell: the partners after i in cell order.
             let own_end = self.cell_start[c + 1] as usize;
-            scan(&self.binned, &self.by_cell, self.slot_of[i] as usize + 1, own_end, xi, rsq_max, &mut self.list);
+            scan(
+                &self.binned,
+                &self.by_cell,
+                self.slot_of[i] as usize + 1,
+                own_end,
+                xi,
+                rsq_max,
+                &mut self.list,
+            );
             // The 13 forward cells: (dz, dy, dx) lexicographically greater than (0, 0, 0).
             for (dz, dy, dx) in forward_cells() {
                 let (x, y, z) = (cx as isize + dx, cy as isize + dy, cz as isize + dz);
-                if x < 0 || y < 0 || x >= dims.x as isize || y >= dims.y as isize || z >= dims.z as isize {
+                if x < 0
+                    || y < 0
+                    || x >= dims.x as isize
+                    || y >= dims.y as isize
+                    || z >= dims.z as isize
+                {
                     continue;
                 }
                 let cell = (z as usize * dims.y + y as usize) * dims.x + x as usize;
-                let (a, b) = (self.cell_start[cell] as usize, self.cell_start[cell + 1] as usize);
-                scan(&self.binned, &self.by_cell, a, b, xi, rsq_max, &mut self.list);
+                let (a, b) = (
+                    self.cell_start[cell] as usize,
+                    self.cell_start[cell + 1] as usize,
+                );
+                scan(
+                    &self.binned,
+                    &self.by_cell,
+                    a,
+                    b,
+                    xi,
+                    rsq_max,
+                    &mut self.list,
+                );
             }
             self.start.push(self.list.len() as u32);
         }
@@ -149,14 +179,24 @@ impl NeighborList {
 /// The 13 neighbour-cell offsets `(dz, dy, dx)` lexicographically after `(0, 0, 0)`: with
 /// the own cell, each pair of cells is visited once.
 fn forward_cells() -> impl Iterator<Item = (isize, isize, isize)> {
-    (0..=1).flat_map(|dz| (-1..=1).flat_map(move |dy| (-1..=1).map(move |dx| (dz, dy, dx)))).filter(|&o| o > (0, 0, 0))
+    (0..=1)
+        .flat_map(|dz| (-1..=1).flat_map(move |dy| (-1..=1).map(move |dx| (dz, dy, dx))))
+        .filter(|&o| o > (0, 0, 0))
 }
 
 /// Append to `list` the particles in cell-order slots `a..b` within `sqrt(rsq_max)` of `xi`.
 /// Branch-free: every candidate is written at the end and kept only if it is within range
 /// (about one in seven is, so a branch would mispredict often).
 #[inline]
-fn scan(binned: &[Vector3<f64>], by_cell: &[u32], a: usize, b: usize, xi: Vector3<f64>, rsq_max: f64, list: &mut Vec<u32>) {
+fn scan(
+    binned: &[Vector3<f64>],
+    by_cell: &[u32],
+    a: usize,
+    b: usize,
+    xi: Vector3<f64>,
+    rsq_max: f64,
+    list: &mut Vec<u32>,
+) {
     let mut len = list.len();
     list.resize(len + (b - a), 0);
     for (x, &j) in binned[a..b].iter().zip(&by_cell[a..b]) {
@@ -201,7 +241,8 @@ mod tests {
         for i in 0..pos.len() {
             for j in i + 1..pos.len() {
                 let within = (pos[i] - pos[j]).norm_squared() < 1.42 * 1.42;
-                let listed = nl.partners(i).contains(&(j as u32)) as usize + nl.partners(j).contains(&(i as u32)) as usize;
+                let listed = nl.partners(i).contains(&(j as u32)) as usize
+                    + nl.partners(j).contains(&(i as u32)) as usize;
                 assert_eq!(within as usize, listed, "pair {i} {j}");
                 brute += within as usize;
             }

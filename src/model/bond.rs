@@ -28,10 +28,7 @@ pub struct Bond {
 impl Bond {
     /// Bond of stiffness `kappa` (κ) and rest length `r0` (`r_eq`).
     pub fn new(kappa: f64, r0: f64) -> Self {
-        Bond {
-            kappa,
-            r0,
-        }
+        Bond { kappa, r0 }
     }
 
     /// Rest length (σ).

@@ -8,7 +8,7 @@ use clap::{Parser, Subcommand};
 
 use hvi_dem::error::Error;
 use hvi_dem::run::{run, RunOptions};
-use hvi_dem::scene::{Scene, DEFAULT_SCENE};
+use hvi_dem::scene::{memory_estimate, Scene, DEFAULT_SCENE};
 use hvi_dem::stability::{fastest_relative_speed, stability};
 
 /// Print a line to stdout. A closed pipe (`hvi-dem check x | head -1`) ends the program
@@ -139,7 +139,10 @@ fn dispatch(command: Command) -> Result<(), Error> {
                 let n = sys.body.iter().filter(|&&b| b as usize == k).count();
                 say!("  body[{k}] {name}: {n} particles");
             }
-            say!("memory estimate: {:.1} MB", sys.len() as f64 * 600.0 / 1e6);
+            say!(
+                "memory estimate: {:.1} MB",
+                memory_estimate(sys.len() as f64) / 1e6
+            );
             say!(
                 "stability: v_rel = {:.4} σ/τ, r_min = {:.4} σ, ω_bond = {:.3}, ω_contact = {:.3} (1/τ)",
                 st.v_rel, st.r_min, st.omega_bond, st.omega_contact

@@ -255,10 +255,7 @@ impl Scene {
             validate_shape(&format!("{at}.shape"), &b.shape)?;
             estimate += b.shape.estimated_count();
         }
-        // Bytes a particle costs during a run: state, neighbour list, bonds and scratch,
-        // generously rounded up from the measured peak resident size.
-        let bytes_per_particle = 600.0;
-        let need = estimate * bytes_per_particle;
+        let need = memory_estimate(estimate);
         let have = available_memory();
         if estimate > u32::MAX as f64 / 2.0 || need > have {
             return Err(Error::field(
@@ -467,6 +464,13 @@ fn check_overlaps(sys: &System, r_eq: f64) -> Result<(), Error> {
         }
     }
     Ok(())
+}
+
+/// Peak memory (bytes) of a run of `particles` particles: state, neighbour list, bonds
+/// and scratch. Measured peak resident size is about 250 B per particle beyond a few MB
+/// (`/usr/bin/time -f %M hvi-dem run` on 22k and 88k particles); this rounds up to 600 B.
+pub fn memory_estimate(particles: f64) -> f64 {
+    600.0 * particles + 8e6
 }
 
 /// Memory available for a run (bytes): `MemAvailable` from /proc/meminfo, or 8 GB where

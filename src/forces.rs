@@ -27,10 +27,10 @@ pub fn contact_forces(
 ) -> f64 {
     let cutsq = contact.cutoff_sq();
     let mut energy = 0.0;
-    for i in 0..pos.len() {
+    for (i, partners) in nl.rows() {
         let xi = pos[i];
         let mut fi = Vector3::zeros();
-        for &j in nl.partners(i) {
+        for &j in partners {
             let j = j as usize;
             let d = xi - pos[j];
             let rsq = d.x * d.x + d.y * d.y + d.z * d.z;

@@ -1,11 +1,37 @@
 //! The time step: velocity Verlet in LAMMPS's stage order.
 
+use std::time::Instant;
+
 use nalgebra::Vector3;
+use serde::Serialize;
 
 use crate::forces::{apply_bond, bond_forces, contact_forces, Potential};
 use crate::model::{bond_rsq, Bond, BreakRule, Contact, Material, Nominations};
 use crate::neighbor::NeighborList;
 use crate::system::{BrokenBond, System};
+
+/// Wall-clock seconds spent in each stage of the step, summed over the run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct StageTimes {
+    /// Half kicks and drift (with the rebuild test).
+    pub integrate: f64,
+    /// Neighbour-list builds.
+    pub neighbor: f64,
+    /// Contact pair loop.
+    pub contact: f64,
+    /// Bond loop, with the fused over-stretch test.
+    pub bonds: f64,
+    /// Break rule and bond removal.
+    pub breaking: f64,
+}
+
+/// Seconds since `t`, and reset `t` to now.
+fn lap(t: &mut Instant) -> f64 {
+    let now = Instant::now();
+    let s = (now - *t).as_secs_f64();
+    *t = now;
+    s
+}
 
 /// Bond failure settings: bonds longer than `r_cut` (σ) break under `rule`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,6 +56,8 @@ pub struct Engine {
     /// Potential energy of the last force evaluation that tallied it, and its step.
     pub potential: Potential,
     pub potential_step: u64,
+    /// Time spent per stage.
+    pub times: StageTimes,
     nominations: Nominations,
     candidates: Vec<(u32, f64)>,
     breaking_now: Vec<u32>,
@@ -57,6 +85,7 @@ impl Engine {
             step: 0,
             potential: Potential::default(),
             potential_step: 0,
+            times: StageTimes::default(),
             nominations: Nominations::default(),
             candidates: Vec::new(),
             breaking_now: Vec::new(),
@@ -101,6 +130,7 @@ impl Engine {
     ///
     /// Energies are tallied when `tally`. Returns the number of bonds broken at this step.
     pub fn step(&mut self, tally: bool) -> usize {
+        let mut clock = Instant::now();
         let dtfm = 0.5 * self.dt / self.sys.mass;
         let dt = self.dt;
         let mut moved = false;
@@ -117,13 +147,17 @@ impl Engine {
             moved |= self.nl.moved_too_far(i, x);
         }
         self.step += 1;
+        self.times.integrate += lap(&mut clock);
         if moved {
             self.nl.build(&self.sys.pos);
+            self.times.neighbor += lap(&mut clock);
         }
         let breaks = self.compute_forces(tally, true);
+        clock = Instant::now();
         for (v, f) in self.sys.vel.iter_mut().zip(&self.sys.force) {
             *v += f * dtfm;
         }
+        self.times.integrate += lap(&mut clock);
         breaks
     }
 
@@ -134,9 +168,11 @@ impl Engine {
     /// force depends on a bond that breaks now, so this equals LAMMPS's break-then-force
     /// order. Returns the number of bonds broken.
     fn compute_forces(&mut self, tally: bool, check_breaks: bool) -> usize {
+        let mut clock = Instant::now();
         let sys = &mut self.sys;
         sys.force.iter_mut().for_each(|f| *f = Vector3::zeros());
         let contact = contact_forces(&self.contact, &self.nl, &sys.pos, &mut sys.force, tally);
+        self.times.contact += lap(&mut clock);
         let mut bond_energy = 0.0;
         let mut breaks = 0;
         if let Some(bond) = self.bond {
@@ -154,6 +190,7 @@ impl Engine {
                 defer_sq,
                 &mut self.candidates,
             );
+            self.times.bonds += lap(&mut clock);
             if let (false, Some(breaking)) = (self.candidates.is_empty(), self.breaking) {
                 breaking.rule.select(
                     &sys.bonds,
@@ -175,6 +212,7 @@ impl Engine {
                     }
                 }
                 breaks = self.remove_broken(&bond);
+                self.times.breaking += lap(&mut clock);
             }
         }
         if tally {

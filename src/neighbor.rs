@@ -1,14 +1,14 @@
 //! Neighbour finding: a cell list feeding a half Verlet list with a skin.
 //!
-//! Every pair within `r_eq + skin` is listed once, under one of its two particles. The list stays
-//! valid until some particle has moved more than `skin / 2` since the build, because then
-//! no unlisted pair can have come within `r_eq`. A bond break never forces a rebuild:
+//! Every pair within `r_eq + skin` is listed once, under one of its two particles. The list
+//! stays valid until some particle has moved more than `skin / 2` since the build, because
+//! then no unlisted pair can have come within `r_eq`. A bond break never forces a rebuild:
 //! bonded pairs are ordinary pairs for the contact term.
 
 use nalgebra::Vector3;
 
-/// Half neighbour list in compressed rows: the partners of `i` are
-/// `list[start[i]..start[i + 1]]`.
+/// Half neighbour list in compressed rows, one row per particle in cell order: row `s`
+/// belongs to particle `by_cell[s]` and holds `list[start[s]..start[s + 1]]`.
 #[derive(Debug, Clone, Default)]
 pub struct NeighborList {
     /// Listing radius `r_eq + skin` (σ).
@@ -19,13 +19,12 @@ pub struct NeighborList {
     list: Vec<u32>,
     /// Positions at the last build, for the displacement test.
     at_build: Vec<Vector3<f64>>,
-    /// Cell list scratch: particles sorted by cell, and each cell's first entry.
-    cell_start: Vec<u32>,
+    /// Particles in cell order, each particle's place in it, and each cell's first place.
     by_cell: Vec<u32>,
-    cell_of: Vec<u32>,
     slot_of: Vec<u32>,
-    cell_fill: Vec<u32>,
-    /// Positions in cell order, for contiguous scans.
+    cell_start: Vec<u32>,
+    /// Scratch: each particle's cell, and positions in cell order for contiguous scans.
+    cell_of: Vec<u32>,
     binned: Vec<Vector3<f64>>,
     /// Number of builds so far.
     pub builds: u64,
@@ -43,13 +42,25 @@ impl NeighborList {
 
     /// Partners of particle `i` within the listing radius at the last build (each pair
     /// appears under one of its two particles).
-    #[inline]
     pub fn partners(&self, i: usize) -> &[u32] {
-        &self.list[self.start[i] as usize..self.start[i + 1] as usize]
+        self.row(self.slot_of[i] as usize)
     }
 
-    /// Positions at the last build. The list is a pure function of them (partners are
-    /// sorted), so rebuilding from these restores it bit for bit, e.g. after a restart.
+    /// Every particle with its partners, in cell order (the order the force loop walks).
+    pub fn rows(&self) -> impl Iterator<Item = (usize, &[u32])> + '_ {
+        self.by_cell
+            .iter()
+            .enumerate()
+            .map(|(s, &i)| (i as usize, self.row(s)))
+    }
+
+    #[inline]
+    fn row(&self, s: usize) -> &[u32] {
+        &self.list[self.start[s] as usize..self.start[s + 1] as usize]
+    }
+
+    /// Positions at the last build. The list is a pure function of them, so rebuilding
+    /// from these restores it bit for bit, e.g. after a restart.
     pub fn positions_at_build(&self) -> &[Vector3<f64>] {
         &self.at_build
     }
@@ -70,10 +81,10 @@ impl NeighborList {
 
     /// Rebuild from `pos` in O(N). Particles are binned into cubic cells at least
     /// `radius` wide (wider when they are spread thin, so that cells never outnumber 2N)
-    /// with a counting sort, and their positions copied in cell order so that each cell is
-    /// scanned from contiguous memory. Each pair is found once: from a particle's own cell
-    /// (partners later in that cell) and its 13 forward neighbour cells. The result is a
-    /// pure function of `pos`.
+    /// by a counting sort, and their positions copied in cell order so that each cell is
+    /// scanned from contiguous memory. Cell by cell, each particle is paired with the
+    /// particles after it in its own cell and those in the 13 forward neighbour cells, so
+    /// each pair is found once. The result is a pure function of `pos`.
     pub fn build(&mut self, pos: &[Vector3<f64>]) {
         let n = pos.len();
         self.builds += 1;
@@ -82,6 +93,8 @@ impl NeighborList {
         self.start.clear();
         self.list.clear();
         self.start.push(0);
+        self.by_cell.clear();
+        self.slot_of.clear();
         if n == 0 {
             return;
         }
@@ -100,7 +113,7 @@ impl NeighborList {
             );
             ((c.z * dims.y + c.y) * dims.x + c.x) as u32
         };
-        // Counting sort of particles by cell; `slot_of[i]` is i's place in cell order.
+        // Counting sort of particles by cell.
         self.cell_of.clear();
         self.cell_of.extend(pos.iter().map(cell_index));
         self.cell_start.clear();
@@ -111,43 +124,38 @@ impl NeighborList {
         for c in 0..ncell {
             self.cell_start[c + 1] += self.cell_start[c];
         }
-        self.by_cell.clear();
         self.by_cell.resize(n, 0);
-        self.slot_of.clear();
         self.slot_of.resize(n, 0);
         self.binned.clear();
         self.binned.resize(n, Vector3::zeros());
-        {
-            let fill = &mut self.cell_fill;
-            fill.clear();
-            fill.extend_from_slice(&self.cell_start[..ncell]);
-            for (i, &c) in self.cell_of.iter().enumerate() {
-                let slot = fill[c as usize] as usize;
-                fill[c as usize] += 1;
-                self.by_cell[slot] = i as u32;
-                self.slot_of[i] = slot as u32;
-                self.binned[slot] = pos[i];
-            }
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            // `cell_start[c]` serves as the fill pointer of cell c, then is restored below.
+            let slot = self.cell_start[c as usize] as usize;
+            self.cell_start[c as usize] += 1;
+            self.by_cell[slot] = i as u32;
+            self.slot_of[i] = slot as u32;
+            self.binned[slot] = pos[i];
         }
+        for c in (1..=ncell).rev() {
+            self.cell_start[c] = self.cell_start[c - 1];
+        }
+        self.cell_start[0] = 0;
         let rsq_max = self.radius * self.radius;
-        for i in 0..n {
-            let xi = pos[i];
-            let c = self.cell_of[i] as usize;
-            let (cx, cy, cz) = (c % dims.x, (c / dims.x) % dims.y, c / (dims.x * dims.y));
-            // Own cell: the partners after i in cell order.
-            let own_end = self.cell_start[c + 1] as usize;
-            scan(
-                &self.binned,
-                &self.by_cell,
-                self.slot_of[i] as usize + 1,
-                own_end,
-                xi,
-                rsq_max,
-                &mut self.list,
+        let mut ranges = Vec::with_capacity(13);
+        for c in 0..ncell {
+            let (first, end) = (self.cell_start[c] as usize, self.cell_start[c + 1] as usize);
+            if first == end {
+                continue;
+            }
+            let (cx, cy, cz) = (
+                (c % dims.x) as isize,
+                ((c / dims.x) % dims.y) as isize,
+                (c / (dims.x * dims.y)) as isize,
             );
-            // The 13 forward cells: (dz, dy, dx) lexicographically greater than (0, 0, 0).
+            ranges.clear();
+            let mut span = 0;
             for (dz, dy, dx) in forward_cells() {
-                let (x, y, z) = (cx as isize + dx, cy as isize + dy, cz as isize + dz);
+                let (x, y, z) = (cx + dx, cy + dy, cz + dz);
                 if x < 0
                     || y < 0
                     || x >= dims.x as isize
@@ -161,17 +169,26 @@ impl NeighborList {
                     self.cell_start[cell] as usize,
                     self.cell_start[cell + 1] as usize,
                 );
-                scan(
-                    &self.binned,
-                    &self.by_cell,
-                    a,
-                    b,
-                    xi,
-                    rsq_max,
-                    &mut self.list,
-                );
+                if a < b {
+                    ranges.push(a..b);
+                    span += b - a;
+                }
             }
-            self.start.push(self.list.len() as u32);
+            for s in first..end {
+                let xi = self.binned[s];
+                // Branch-free: every candidate is written, and kept only if within range
+                // (about one in seven is, so a branch would mispredict often).
+                let mut len = self.list.len();
+                self.list.resize(len + span + (end - s - 1), 0);
+                for r in std::iter::once(s + 1..end).chain(ranges.iter().cloned()) {
+                    for (x, &j) in self.binned[r.clone()].iter().zip(&self.by_cell[r]) {
+                        self.list[len] = j;
+                        len += usize::from((xi - x).norm_squared() < rsq_max);
+                    }
+                }
+                self.list.truncate(len);
+                self.start.push(len as u32);
+            }
         }
     }
 }
@@ -182,28 +199,6 @@ fn forward_cells() -> impl Iterator<Item = (isize, isize, isize)> {
     (0..=1)
         .flat_map(|dz| (-1..=1).flat_map(move |dy| (-1..=1).map(move |dx| (dz, dy, dx))))
         .filter(|&o| o > (0, 0, 0))
-}
-
-/// Append to `list` the particles in cell-order slots `a..b` within `sqrt(rsq_max)` of `xi`.
-/// Branch-free: every candidate is written at the end and kept only if it is within range
-/// (about one in seven is, so a branch would mispredict often).
-#[inline]
-fn scan(
-    binned: &[Vector3<f64>],
-    by_cell: &[u32],
-    a: usize,
-    b: usize,
-    xi: Vector3<f64>,
-    rsq_max: f64,
-    list: &mut Vec<u32>,
-) {
-    let mut len = list.len();
-    list.resize(len + (b - a), 0);
-    for (x, &j) in binned[a..b].iter().zip(&by_cell[a..b]) {
-        list[len] = j;
-        len += usize::from((xi - x).norm_squared() < rsq_max);
-    }
-    list.truncate(len);
 }
 
 /// Axis-aligned bounding box of `pos`.

@@ -13,7 +13,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use crate::error::Error;
-use crate::integrate::Engine;
+use crate::integrate::{Engine, StageTimes};
 use crate::io::{dump, thermo};
 use crate::ledger::Ledger;
 use crate::scene::Scene;
@@ -47,6 +47,9 @@ pub struct Summary {
     pub max_relative_ledger_error: f64,
     pub stability: Stability,
     pub neighbor_builds: u64,
+    /// Seconds per stage of the step, and writing output.
+    pub stage_seconds: StageTimes,
+    pub output_seconds: f64,
     pub wall_seconds: f64,
     pub atom_steps_per_second: f64,
 }
@@ -171,9 +174,11 @@ fn integrate(
     let mut last = first;
     let mut max_err: f64 = 0.0;
     let tolerance = 0.05;
+    let mut output_seconds = 0.0;
     for step in 1..=steps {
         let tally = step % r.thermo_every == 0 || step == steps;
         engine.step(tally);
+        let output_clock = Instant::now();
         if tally {
             if let Some((i, what)) = engine.first_non_finite() {
                 return Err(blow_up(
@@ -219,6 +224,7 @@ fn integrate(
         if step % 64 == 0 {
             bar.set_position(step);
         }
+        output_seconds += output_clock.elapsed().as_secs_f64();
     }
     bar.finish_and_clear();
     thermo_out.flush().map_err(io_err("thermo.tsv"))?;
@@ -240,6 +246,8 @@ fn integrate(
         max_relative_ledger_error: max_err,
         stability: stab,
         neighbor_builds: engine.nl.builds,
+        stage_seconds: engine.times,
+        output_seconds,
         wall_seconds: wall,
         atom_steps_per_second: engine.sys.len() as f64 * steps as f64 / wall.max(1e-9),
     };

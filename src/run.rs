@@ -23,7 +23,7 @@ use serde::Serialize;
 
 use crate::checkpoint::{self, Checkpoint};
 use crate::error::Error;
-use crate::integrate::Engine;
+use crate::integrate::{Engine, StageTimes};
 use crate::io::atomic::{self, Stream};
 use crate::io::{dump, thermo};
 use crate::ledger::Ledger;
@@ -67,6 +67,10 @@ pub struct Summary {
     pub max_relative_ledger_error: f64,
     pub stability: Stability,
     pub neighbor_builds: u64,
+    /// Seconds per stage of the step, and writing output (of the last leg, when the run
+    /// was resumed; `wall_seconds` counts every leg).
+    pub stage_seconds: StageTimes,
+    pub output_seconds: f64,
     pub wall_seconds: f64,
     pub atom_steps_per_second: f64,
 }
@@ -126,6 +130,7 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
         max_err: 0.0,
         wall_before: 0.0,
         checkpoint: None,
+        output_seconds: 0.0,
     };
     job.drive(engine, progress, files, started)
 }
@@ -197,6 +202,7 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
         max_err: ck.max_err,
         wall_before: ck.wall_seconds,
         checkpoint: Some(ck.step),
+        output_seconds: 0.0,
     };
     let job = Job {
         scene: &scene,
@@ -268,6 +274,8 @@ struct Progress {
     wall_before: f64,
     /// Step of the newest checkpoint written or resumed from.
     checkpoint: Option<u64>,
+    /// Seconds spent writing output in this leg.
+    output_seconds: f64,
 }
 
 /// The streamed outputs.
@@ -301,6 +309,7 @@ impl Job<'_> {
         for step in engine.step + 1..=steps {
             let tally = step % r.thermo_every == 0 || step == steps;
             engine.step(tally);
+            let output_clock = Instant::now();
             if tally {
                 if let Some((i, what)) = engine.first_non_finite() {
                     return Err(self.failed(blow_up(
@@ -351,6 +360,7 @@ impl Job<'_> {
             if step % 64 == 0 {
                 bar.set_position(step);
             }
+            p.output_seconds += output_clock.elapsed().as_secs_f64();
             if step == steps {
                 break;
             }
@@ -448,6 +458,8 @@ impl Job<'_> {
             max_relative_ledger_error: p.max_err,
             stability: self.stab,
             neighbor_builds: engine.nl.builds,
+            stage_seconds: engine.times,
+            output_seconds: p.output_seconds,
             wall_seconds: wall,
             atom_steps_per_second: engine.sys.len() as f64 * engine.step as f64 / wall.max(1e-9),
         }

@@ -102,7 +102,10 @@ impl NeighborList {
         let extent = hi - lo;
         let volume = (extent.x + self.radius) * (extent.y + self.radius) * (extent.z + self.radius);
         let size = self.radius.max((volume / (2.0 * n as f64)).cbrt());
-        let dims = extent.map(|e| (e / size).floor() as usize + 1);
+        // At most 2N + 1 cells along an axis: positions that have run off to huge or
+        // non-finite values (a blow-up, reported by the run) land in the edge cells
+        // instead of overflowing the cell count.
+        let dims = extent.map(|e| (e / size).floor().clamp(0.0, 2.0 * n as f64) as usize + 1);
         let ncell = dims.x * dims.y * dims.z;
         let cell_index = |x: &Vector3<f64>| {
             let c = ((x - lo) / size).map(|v| v as usize);

@@ -186,6 +186,17 @@ impl Scene {
         }
         positive("material.epsilon", m.epsilon)?;
         positive("material.sigma", m.sigma)?;
+        if !(1e-3..=1e3).contains(&m.sigma) {
+            // Coordinates are bounded in absolute terms (`within_reach`); a σ far from 1
+            // would make the neighbour grid too fine or too coarse for them.
+            return Err(Error::field(
+                "material.sigma",
+                format!(
+                    "= {}: out of range; keep σ within [1e-3, 1e3] (it is the length unit, normally 1)",
+                    crate::io::float(m.sigma)
+                ),
+            ));
+        }
         positive("material.mass", m.mass)?;
         finite("material.kappa", m.kappa)?;
         if m.kappa < 0.0 {
@@ -210,6 +221,18 @@ impl Scene {
         let r = &self.run;
         positive("run.dt", r.dt)?;
         positive("run.skin", r.skin)?;
+        if r.skin > m.r_eq() {
+            // Pairs listed per particle grow as (r_eq + skin)³: a wider skin costs memory
+            // and time and saves no rebuilds that matter.
+            return Err(Error::field(
+                "run.skin",
+                format!(
+                    "= {}: wider than r_eq = {} σ; use a skin of at most r_eq (0.3 is usual)",
+                    crate::io::float(r.skin),
+                    m.r_eq()
+                ),
+            ));
+        }
         match (r.steps, r.end_time) {
             (Some(_), Some(_)) => {
                 return Err(Error::field(
@@ -353,7 +376,7 @@ fn finite(field: &str, v: f64) -> Result<(), Error> {
     } else {
         Err(Error::field(
             field,
-            format!("= {v}: must be a finite number"),
+            format!("= {}: must be a finite number", crate::io::float(v)),
         ))
     }
 }
@@ -381,7 +404,10 @@ fn positive(field: &str, v: f64) -> Result<(), Error> {
     if v > 0.0 {
         Ok(())
     } else {
-        Err(Error::field(field, format!("= {v}: must be > 0")))
+        Err(Error::field(
+            field,
+            format!("= {}: must be > 0", crate::io::float(v)),
+        ))
     }
 }
 

@@ -195,3 +195,35 @@ fn unwritable_out_is_refused_before_anything_runs() {
     }
     fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_forced_unstable_run_reports_the_blow_up_without_panicking() {
+    // κ = 1e300 puts the hard dt bound near 1e-151; --force-dt runs it anyway, positions
+    // run off to infinity within a step, and the run must say so, not crash.
+    let dir = scratch("forced");
+    let scene = dir.join("stiff.toml");
+    fs::write(
+        &scene,
+        "name = \"stiff\"\n[material]\nkappa = 1e300\n[run]\ndt = 0.002\nsteps = 100\n\
+         [[body]]\nname = \"s\"\nshape = { kind = \"slab\", width = 3, layers = 1 }\n\
+         velocity = [0.0, 1.5, 0.0]\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = Command::new(BIN)
+        .arg("run")
+        .arg(&scene)
+        .arg("--out")
+        .arg(&out)
+        .arg("--force-dt")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    let last = err.lines().last().unwrap_or("");
+    assert!(last.starts_with("error: blow-up at step "), "{err}");
+    assert!(last.contains("non-finite"), "{err}");
+    assert!(!out.exists() && !partial(&out).exists());
+    fs::remove_dir_all(&dir).unwrap();
+}

@@ -24,7 +24,8 @@
 //! What is not stored is derived: bodies, names and masses from the scene; the neighbour
 //! list from the positions at its last build (it is a pure function of them); energies
 //! from the forces recomputed at the saved positions, which must match the saved forces
-//! bit for bit. Scratch of the breaking rule is reset after every check and holds nothing.
+//! bit for bit. Scratch of the breaking rule is reset after every check and holds nothing;
+//! the random generator only seeds the initial velocities, so it has no state to save.
 
 use std::path::{Path, PathBuf};
 

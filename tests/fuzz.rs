@@ -1,6 +1,6 @@
-//! Fuzzing the readers with proptest: the scene loader and the LAMMPS dump reader take
-//! arbitrary bytes, mutated valid files and grammar-built hostile files, and must answer
-//! each with a value or an error, never a panic. Case counts are fixed so the whole file
+//! Fuzzing the readers with proptest: the scene loader, the LAMMPS dump reader and the
+//! checkpoint reader take arbitrary bytes, mutated valid files and grammar-built hostile
+//! files, and must answer each with a value or an error, never a panic. Case counts are fixed so the whole file
 //! runs in seconds; `PROPTEST_CASES` raises them for a longer campaign.
 
 use std::io::Cursor;
@@ -9,6 +9,7 @@ use nalgebra::Vector3;
 use proptest::prelude::*;
 use proptest::sample::select;
 
+use hvi_dem::checkpoint::{fnv1a, Checkpoint, VERSION};
 use hvi_dem::integrate::Engine;
 use hvi_dem::io::dump::{read_frames, write_frame};
 use hvi_dem::scene::Scene;
@@ -281,4 +282,59 @@ proptest! {
             }
         }
     }
+
+    #[test]
+    fn checkpoint_reader_refuses_damaged_files(cut in 0.0..1.0f64, flips in prop::collection::vec((0.0..1.0f64, 1u8..=255), 0..4)) {
+        let mut b = checkpoint_bytes();
+        for (at, x) in &flips {
+            let i = ((at * b.len() as f64) as usize).min(b.len() - 1);
+            b[i] ^= x;
+        }
+        let keep = if cut > 0.9 { b.len() } else { (cut / 0.9 * b.len() as f64) as usize };
+        b.truncate(keep);
+        let r = Checkpoint::from_bytes(&b);
+        prop_assert_eq!(r.is_ok(), b == checkpoint_bytes());
+    }
+
+    #[test]
+    fn checkpoint_reader_survives_any_payload_with_a_valid_checksum(payload in prop::collection::vec(any::<u8>(), 0..1024), counts in prop::collection::vec(0u64..64, 0..12)) {
+        // Small counts up front so the parser gets past its first fields.
+        let mut p: Vec<u8> = counts.iter().flat_map(|c| c.to_le_bytes()).collect();
+        p.extend_from_slice(&payload);
+        let mut b = b"HVIDEMCK".to_vec();
+        b.extend_from_slice(&VERSION.to_le_bytes());
+        b.extend_from_slice(&(p.len() as u64).to_le_bytes());
+        b.extend_from_slice(&p);
+        let sum = fnv1a(&b);
+        b.extend_from_slice(&sum.to_le_bytes());
+        let _ = Checkpoint::from_bytes(&b);
+    }
+}
+
+/// A real checkpoint of a small run, as bytes.
+fn checkpoint_bytes() -> Vec<u8> {
+    use std::sync::OnceLock;
+    static BYTES: OnceLock<Vec<u8>> = OnceLock::new();
+    BYTES
+        .get_or_init(|| {
+            let dir = std::env::temp_dir().join(format!("hvi-fuzz-ck-{}", std::process::id()));
+            let _ = std::fs::remove_dir_all(&dir);
+            std::fs::create_dir_all(&dir).unwrap();
+            let scene = Scene::load(
+                &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                    .join("tests/scenes/good/small_impact.toml"),
+            )
+            .unwrap();
+            let out = dir.join("run");
+            let opts = hvi_dem::run::RunOptions {
+                stop_after: Some(120),
+                ..Default::default()
+            };
+            hvi_dem::run::run(&scene, &out, &opts).unwrap();
+            let staging = dir.join("run.partial");
+            let b = std::fs::read(hvi_dem::checkpoint::path(&staging, 120)).unwrap();
+            std::fs::remove_dir_all(&dir).unwrap();
+            b
+        })
+        .clone()
 }

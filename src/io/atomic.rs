@@ -18,7 +18,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     });
     if let Err(e) = written {
         let _ = fs::remove_file(&tmp);
-        return Err(Error::io(path, e));
+        return Err(Error::io(&tmp, e));
     }
     fs::rename(&tmp, path).map_err(|e| {
         let _ = fs::remove_file(&tmp);

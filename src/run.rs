@@ -473,15 +473,15 @@ impl Job<'_> {
     /// A write failure at `step`: the run stops, its folder stays `DIR.partial` with the
     /// last good checkpoint.
     fn kept(&self, e: Error, p: &Progress, step: u64) -> Error {
-        let ck = match p.checkpoint {
-            Some(k) => format!("its last checkpoint (step {k}) is kept"),
-            None => "no checkpoint was written".into(),
-        };
-        Error::Run(format!(
-            "{e} — the run stopped at step {step}; {ck} in {}: fix the cause, then `hvi-dem resume {}`",
-            self.staging.display(),
-            self.out.display()
-        ))
+        let (staging, out) = (self.staging.display(), self.out.display());
+        Error::Run(match p.checkpoint {
+            Some(k) => format!(
+                "{e} — the run stopped at step {step}; its last checkpoint (step {k}) is kept in {staging}: fix the cause, then `hvi-dem resume {out}`"
+            ),
+            None => format!(
+                "{e} — the run stopped at step {step} before its first checkpoint: fix the cause, then run again with --force"
+            ),
+        })
     }
 
     /// A blow-up: nothing worth resuming, so the staging folder goes.

@@ -181,7 +181,7 @@ fn mutate(text: &str, edits: &[(f64, u8, u8)]) -> Vec<u8> {
 }
 
 proptest! {
-    #![proptest_config(config(3000))]
+    #![proptest_config(config(10_000))]
 
     #[test]
     fn scene_loader_survives_arbitrary_bytes(bytes in prop::collection::vec(any::<u8>(), 0..2048)) {

@@ -91,6 +91,11 @@ impl Engine {
             breaking_now: Vec::new(),
         };
         engine.nl.build(&engine.sys.pos);
+        engine
+            .sys
+            .force
+            .iter_mut()
+            .for_each(|f| *f = Vector3::zeros());
         engine.compute_forces(true, false);
         engine
     }
@@ -115,6 +120,11 @@ impl Engine {
         engine.nl.build(at_build);
         engine.nl.builds = builds;
         engine.step = step;
+        engine
+            .sys
+            .force
+            .iter_mut()
+            .for_each(|f| *f = Vector3::zeros());
         engine.compute_forces(true, false);
         engine
     }
@@ -139,10 +149,12 @@ impl Engine {
             .pos
             .iter_mut()
             .zip(sys.vel.iter_mut())
-            .zip(&sys.force)
+            .zip(sys.force.iter_mut())
             .enumerate()
         {
-            *v += f * dtfm;
+            *v += *f * dtfm;
+            // F is spent: clear it here, for stage 5 to accumulate into, saving a pass.
+            *f = Vector3::zeros();
             *x += *v * dt;
             moved |= self.nl.moved_too_far(i, x);
         }
@@ -161,7 +173,7 @@ impl Engine {
         breaks
     }
 
-    /// Stages 3 and 5: forces at the current positions (energies when `tally`), and, when
+    /// Stages 3 and 5: forces, accumulated into the cleared force array, at the current positions (energies when `tally`), and, when
     /// `check_breaks`, the break check fused into the bond loop: over-stretched bonds are
     /// set aside, the rule decides which break, the survivors' forces are applied and the
     /// broken ones removed, each booking its energy `φ_b(r)` at its current length. No
@@ -170,7 +182,6 @@ impl Engine {
     fn compute_forces(&mut self, tally: bool, check_breaks: bool) -> usize {
         let mut clock = Instant::now();
         let sys = &mut self.sys;
-        sys.force.iter_mut().for_each(|f| *f = Vector3::zeros());
         let contact = contact_forces(&self.contact, &self.nl, &sys.pos, &mut sys.force, tally);
         self.times.contact += lap(&mut clock);
         let mut bond_energy = 0.0;

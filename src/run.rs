@@ -493,6 +493,25 @@ impl Job<'_> {
 
 /// Check the output folder can be written and create its staging folder `DIR.partial`.
 fn prepare_output(out: &Path, overwrite: bool) -> Result<PathBuf, Error> {
+    let named = out
+        .file_name()
+        .is_some_and(|n| n != "." && n != ".." && !n.is_empty());
+    if !named {
+        return Err(Error::Input(format!(
+            "--out {}: name a folder of its own (not '.', '..' or '/')",
+            out.display()
+        )));
+    }
+    // --force replaces only what a run wrote: a folder holding scene.toml, or nothing.
+    for dir in [out.to_path_buf(), staging_path(out)] {
+        if overwrite && dir.exists() && !is_run_folder(&dir) {
+            return Err(Error::Input(format!(
+                "--out {}: {} is not a run folder (it has files but no scene.toml); --force will not replace it",
+                out.display(),
+                dir.display()
+            )));
+        }
+    }
     if out.exists() && !overwrite {
         return Err(Error::Input(format!(
             "--out {}: already exists; pass --force to replace it or choose another folder",
@@ -524,6 +543,11 @@ fn prepare_output(out: &Path, overwrite: bool) -> Result<PathBuf, Error> {
         ))
     })?;
     Ok(staging)
+}
+
+/// A folder `run` wrote (it holds `scene.toml`), or an empty one.
+fn is_run_folder(dir: &Path) -> bool {
+    dir.join("scene.toml").is_file() || fs::read_dir(dir).is_ok_and(|mut d| d.next().is_none())
 }
 
 fn staging_path(out: &Path) -> PathBuf {

@@ -178,7 +178,8 @@ impl Scene {
     /// Check every field; the error names the first bad one and what is allowed.
     pub fn validate(&self) -> Result<(), Error> {
         let m = &self.material;
-        if self.name.trim().is_empty() || self.name.contains(['/', '\\']) {
+        let n = self.name.trim();
+        if n.is_empty() || n == "." || n == ".." || self.name.contains(['/', '\\', '\0']) {
             return Err(Error::field(
                 "name",
                 "must be a non-empty name without slashes (it names the output folder)",

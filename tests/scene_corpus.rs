@@ -227,3 +227,52 @@ fn a_forced_unstable_run_reports_the_blow_up_without_panicking() {
     assert!(!out.exists() && !partial(&out).exists());
     fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn force_replaces_only_run_folders() {
+    let dir = scratch("force");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/good/unbonded_gas.toml");
+    let precious = dir.join("thesis");
+    fs::create_dir_all(&precious).unwrap();
+    fs::write(precious.join("chapter1.tex"), "irreplaceable").unwrap();
+    let run = |out: &Path| {
+        Command::new(BIN)
+            .arg("run")
+            .arg(&scene)
+            .arg("--out")
+            .arg(out)
+            .arg("--force")
+            .current_dir(&dir)
+            .output()
+            .unwrap()
+    };
+    for (out, want) in [
+        (
+            precious.clone(),
+            "is not a run folder (it has files but no scene.toml); --force will not replace it",
+        ),
+        (
+            PathBuf::from("."),
+            "name a folder of its own (not '.', '..' or '/')",
+        ),
+        (
+            precious.join(".."),
+            "name a folder of its own (not '.', '..' or '/')",
+        ),
+    ] {
+        let o = run(&out);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.trim_end().ends_with(want), "{err}");
+    }
+    assert_eq!(
+        fs::read_to_string(precious.join("chapter1.tex")).unwrap(),
+        "irreplaceable"
+    );
+    // A run folder is replaced.
+    let out = dir.join("gas");
+    assert!(run(&out).status.success());
+    assert!(run(&out).status.success());
+    assert!(out.join("summary.json").exists());
+    fs::remove_dir_all(&dir).unwrap();
+}

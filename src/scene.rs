@@ -141,8 +141,21 @@ impl Scene {
                 "{shown}: is a folder; give a scene file (.toml)"
             )));
         }
-        let bytes =
-            std::fs::read(path).map_err(|e| Error::Input(format!("{shown}: cannot read: {e}")))?;
+        // Read at most `limit` bytes: a scene is text, and a device or a runaway file
+        // (/dev/zero) must not fill memory.
+        let limit: u64 = 1 << 28;
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| {
+                std::io::Read::read_to_end(&mut std::io::Read::take(f, limit + 1), &mut bytes)
+            })
+            .map_err(|e| Error::Input(format!("{shown}: cannot read: {e}")))?;
+        if bytes.len() as u64 > limit {
+            return Err(Error::Input(format!(
+                "{shown}: larger than {} MB; a scene is a short text file",
+                limit >> 20
+            )));
+        }
         let text = String::from_utf8(bytes).map_err(|e| {
             Error::Input(format!(
                 "{shown}: not UTF-8 text (bad byte at offset {}); save the scene as UTF-8",

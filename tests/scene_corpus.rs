@@ -276,3 +276,23 @@ fn force_replaces_only_run_folders() {
     assert!(out.join("summary.json").exists());
     fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn missing_and_endless_scene_files_are_refused() {
+    let missing = std::env::temp_dir().join("hvi-no-such-scene.toml");
+    for (p, want) in [
+        (
+            missing.as_path(),
+            "cannot read: No such file or directory (os error 2)",
+        ),
+        (
+            Path::new("/dev/zero"),
+            "larger than 256 MB; a scene is a short text file",
+        ),
+    ] {
+        let o = Command::new(BIN).arg("check").arg(p).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert_eq!(err, format!("error: {}: {want}\n", p.display()));
+    }
+}

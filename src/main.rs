@@ -204,12 +204,12 @@ fn report(s: &Summary, out: &Path) {
     );
 }
 
-/// A flag SIGINT and SIGTERM set, for the run to stop cleanly after its current step; a
-/// second signal ends the process at once (exit code 130).
+/// A flag SIGINT, SIGTERM and SIGHUP (a closed terminal) set, for the run to stop cleanly
+/// after its current step; a second signal ends the process at once (exit code 130).
 fn interrupt_flag() -> Result<Arc<AtomicBool>, Error> {
-    use signal_hook::consts::{SIGINT, SIGTERM};
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
     let flag = Arc::new(AtomicBool::new(false));
-    for sig in [SIGINT, SIGTERM] {
+    for sig in [SIGINT, SIGTERM, SIGHUP] {
         signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))
             .and_then(|_| signal_hook::flag::register(sig, Arc::clone(&flag)))
             .map_err(|e| Error::Run(format!("cannot install the signal handler: {e}")))?;

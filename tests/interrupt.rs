@@ -1,4 +1,4 @@
-//! A real SIGINT or SIGTERM stops a run after its current step with a checkpoint and an
+//! A real SIGINT, SIGTERM or SIGHUP stops a run after its current step with a checkpoint and an
 //! incomplete summary; `resume` then finishes it with exactly the bytes of a run that was
 //! never interrupted.
 
@@ -59,7 +59,7 @@ fn stopped(child: Child, out: &Path) -> u64 {
 }
 
 #[test]
-fn sigint_then_sigterm_then_resume_gives_the_uninterrupted_bytes() {
+fn sigint_sigterm_sighup_then_resume_gives_the_uninterrupted_bytes() {
     let dir = scratch("interrupt");
     let path = scene_path("tiny_impact_long.toml");
     let scene = common::scene("tiny_impact_long.toml");
@@ -88,6 +88,11 @@ fn sigint_then_sigterm_then_resume_gives_the_uninterrupted_bytes() {
     signal_when(&child, &partial(&out), 300, "TERM");
     let b = stopped(child, &out);
     assert!(b >= a);
+
+    let child = spawn(&["resume".as_ref(), out.as_os_str()]);
+    signal_when(&child, &partial(&out), 300, "HUP");
+    let c = stopped(child, &out);
+    assert!(c >= b);
 
     let o = Command::new(BIN).arg("resume").arg(&out).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

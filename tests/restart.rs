@@ -138,3 +138,24 @@ fn resume_and_rerun_say_what_is_there() {
     assert!(checkpoint::path(&partial(&half), 10).exists());
     fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_thermo_table_shorter_than_its_checkpoint_is_refused() {
+    let dir = scratch("restart-lost");
+    let scene = scene("small_impact.toml");
+    let out = dir.join("run");
+    run(&scene, &out, &stop_at(250)).unwrap();
+    let thermo = partial(&out).join("thermo.tsv");
+    let b = fs::read(&thermo).unwrap();
+    fs::write(&thermo, &b[..b.len() / 2]).unwrap();
+    let e = resume(&out, &RunOptions::default()).unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    let want = format!(
+        "{}: {} bytes, shorter than the {} the checkpoint recorded; the run folder lost data and cannot be resumed",
+        thermo.display(),
+        b.len() / 2,
+        b.len()
+    );
+    assert_eq!(e.to_string(), want);
+    fs::remove_dir_all(&dir).unwrap();
+}

@@ -12,18 +12,31 @@ use std::time::{Duration, Instant};
 
 use common::*;
 
-/// Wait until `path` exists and `settle` more (the run is stepping), then send `signal`.
-fn signal_when(child: &Child, path: &Path, settle: u64, signal: &str) {
+/// True once process `pid` catches SIGHUP, SIGINT and SIGTERM (its `SigCgt` mask in
+/// /proc has bits 0, 1 and 14): the run's handlers are in place.
+fn handlers_installed(pid: u32) -> bool {
+    let status = fs::read_to_string(format!("/proc/{pid}/status")).unwrap_or_default();
+    let mask = status
+        .lines()
+        .find_map(|l| l.strip_prefix("SigCgt:"))
+        .and_then(|m| u64::from_str_radix(m.trim(), 16).ok())
+        .unwrap_or(0);
+    let want = (1 << 0) | (1 << 1) | (1 << 14);
+    mask & want == want
+}
+
+/// Wait until the child has installed its handlers and `path` exists (the run is under
+/// way), then send `signal`.
+fn signal_when(child: &Child, path: &Path, signal: &str) {
     let start = Instant::now();
-    while !path.exists() {
+    while !(handlers_installed(child.id()) && path.exists()) {
         assert!(
             start.elapsed() < Duration::from_secs(60),
-            "{} never appeared",
-            path.display()
+            "the run never got under way"
         );
-        sleep(Duration::from_millis(5));
+        sleep(Duration::from_millis(2));
     }
-    sleep(Duration::from_millis(settle));
+    sleep(Duration::from_millis(20));
     let ok = Command::new("kill")
         .arg(format!("-{signal}"))
         .arg(child.id().to_string())
@@ -81,16 +94,16 @@ fn sigint_sigterm_sighup_then_resume_gives_the_uninterrupted_bytes() {
         out.as_os_str(),
     ]);
     let first = hvi_dem::checkpoint::path(&partial(&out), 0);
-    signal_when(&child, &first, 100, "INT");
+    signal_when(&child, &first, "INT");
     let a = stopped(child, &out);
 
     let child = spawn(&["resume".as_ref(), out.as_os_str()]);
-    signal_when(&child, &partial(&out), 300, "TERM");
+    signal_when(&child, &partial(&out), "TERM");
     let b = stopped(child, &out);
     assert!(b >= a);
 
     let child = spawn(&["resume".as_ref(), out.as_os_str()]);
-    signal_when(&child, &partial(&out), 300, "HUP");
+    signal_when(&child, &partial(&out), "HUP");
     let c = stopped(child, &out);
     assert!(c >= b);
 

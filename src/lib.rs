@@ -17,6 +17,7 @@
 //! Units are reduced (σ, ε, m, τ = σ·sqrt(m/ε)). Data flows one way:
 //! scene → build → state → step (repeat) → ledger → output.
 
+pub mod analysis;
 pub mod build;
 pub mod error;
 pub mod forces;
@@ -29,3 +30,4 @@ pub mod run;
 pub mod scene;
 pub mod stability;
 pub mod system;
+pub mod units;

@@ -38,6 +38,11 @@ enum Command {
         #[arg(long)]
         force_dt: bool,
     },
+    /// Fragments and debris cloud of a finished run folder (rewrites its analysis files).
+    Analyze {
+        /// Run folder written by `hvi-dem run`.
+        dir: PathBuf,
+    },
     /// Print a scene to edit.
     Scene {
         /// The embedded default scene.
@@ -88,12 +93,28 @@ fn dispatch(command: Command) -> Result<(), Error> {
                 s.last.relative_error(&s.initial),
                 s.max_relative_ledger_error
             );
+            if let Some(u) = &s.units {
+                println!("{}", u.describe());
+            }
+            if let Some(a) = &s.analysis {
+                println!("{}", a.describe());
+            }
             println!(
                 "wall time {:.2} s, {:.3e} atom-steps/s; output in {}",
                 s.wall_seconds,
                 s.atom_steps_per_second,
                 out.display()
             );
+            Ok(())
+        }
+        Command::Analyze { dir } => {
+            let (scene, snap) = hvi_dem::analysis::read_run(&dir)?;
+            let a = hvi_dem::analysis::analyze(&scene, &snap, snap.step as f64 * scene.run.dt)?;
+            a.write(&dir, &snap)?;
+            if let Some(u) = scene.units()? {
+                println!("{}", u.describe());
+            }
+            println!("{}", a.describe());
             Ok(())
         }
         Command::Scene { default } => {

@@ -49,6 +49,12 @@ pub struct Summary {
     pub neighbor_builds: u64,
     pub wall_seconds: f64,
     pub atom_steps_per_second: f64,
+    /// The reduced↔physical mapping, when the scene has `[units]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub units: Option<crate::units::Units>,
+    /// Fragments and debris cloud at the last step, for impact scenes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub analysis: Option<crate::analysis::Analysis>,
 }
 
 /// Run `scene` to its end, writing into `out`. Every input problem is reported before
@@ -226,6 +232,16 @@ fn integrate(
         d.flush().map_err(io_err("dump.lammpstrj"))?;
     }
     let wall = started.elapsed().as_secs_f64();
+    crate::analysis::write_final(dir, &engine.sys, steps)?;
+    let analysis = match crate::analysis::Impact::of(scene) {
+        Ok(_) => {
+            let snap = crate::analysis::snapshot_of(&engine.sys, steps);
+            let a = crate::analysis::analyze(scene, &snap, steps as f64 * r.dt)?;
+            a.write(dir, &snap)?;
+            Some(a)
+        }
+        Err(_) => None,
+    };
     let summary = Summary {
         scene: scene.name.clone(),
         complete: true,
@@ -242,6 +258,8 @@ fn integrate(
         neighbor_builds: engine.nl.builds,
         wall_seconds: wall,
         atom_steps_per_second: engine.sys.len() as f64 * steps as f64 / wall.max(1e-9),
+        units: scene.units()?,
+        analysis,
     };
     let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
     fs::write(dir.join("summary.json"), json + "\n")

@@ -18,6 +18,7 @@ use crate::integrate::Breaking;
 use crate::model::{BondPair, BreakRule, Material};
 use crate::neighbor::NeighborList;
 use crate::system::System;
+use crate::units::UnitsSpec;
 
 /// The embedded default scene: a sphere striking a plate at t/D ≈ 0.41.
 pub const DEFAULT_SCENE: &str = include_str!("../scenes/default.toml");
@@ -42,6 +43,9 @@ pub struct Scene {
     /// The bodies, in build order (particle ids 1..N follow it).
     #[serde(rename = "body", default)]
     pub bodies: Vec<Body>,
+    /// Physical meaning of the reduced units (optional; see [`crate::units`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub units: Option<UnitsSpec>,
 }
 
 /// `[breaking]`: bonds longer than `r_cut` break under `rule`.
@@ -101,6 +105,10 @@ pub struct Body {
     /// Bulk velocity (σ/τ). Default 0.
     #[serde(default)]
     pub velocity: [f64; 3],
+    /// Bulk velocity in km/s instead of `velocity`; needs `[units]`. Converted to σ/τ
+    /// when the scene is read.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_km_s: Option<[f64; 3]>,
     /// Temperature of the Maxwell–Boltzmann thermal velocities (ε/k_B), ≥ 0. Default 0.
     #[serde(default)]
     pub temperature: f64,
@@ -109,7 +117,7 @@ pub struct Body {
 impl Scene {
     /// Parse and validate a scene from TOML text; `origin` names it in errors.
     pub fn from_toml(text: &str, origin: &str) -> Result<Scene, Error> {
-        let scene: Scene = toml::from_str(text).map_err(|e| {
+        let mut scene: Scene = toml::from_str(text).map_err(|e| {
             let line = e
                 .span()
                 .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
@@ -120,9 +128,44 @@ impl Scene {
             }
         })?;
         scene
+            .apply_physical_speeds()
+            .map_err(|e| Error::Input(format!("{origin}: {e}")))?;
+        scene
             .validate()
             .map_err(|e| Error::Input(format!("{origin}: {e}")))?;
         Ok(scene)
+    }
+
+    /// Replace each body's `velocity_km_s` by its `velocity` in σ/τ, using the velocity
+    /// unit of `[units]` (which does not depend on the length scale).
+    fn apply_physical_speeds(&mut self) -> Result<(), Error> {
+        for (k, b) in self.bodies.iter_mut().enumerate() {
+            let Some(v) = b.velocity_km_s.take() else {
+                continue;
+            };
+            let at = format!("body[{k}].velocity_km_s");
+            let spec = self.units.ok_or_else(|| {
+                Error::field(&at, "needs a [units] section to convert km/s to σ/τ")
+            })?;
+            if b.velocity != [0.0; 3] {
+                return Err(Error::field(
+                    &at,
+                    "give either velocity (σ/τ) or velocity_km_s, not both",
+                ));
+            }
+            let u = spec.velocity_unit(&self.material)?;
+            b.velocity = v.map(|c| c / u);
+        }
+        Ok(())
+    }
+
+    /// The reduced↔physical mapping, when the scene has `[units]`.
+    pub fn units(&self) -> Result<Option<crate::units::Units>, Error> {
+        let Some(spec) = self.units else {
+            return Ok(None);
+        };
+        let d = crate::analysis::Impact::of(self).ok().map(|i| i.diameter);
+        spec.resolve(&self.material, d).map(Some)
     }
 
     /// Read, parse and validate a scene file.
@@ -253,6 +296,7 @@ impl Scene {
                 ));
             }
             validate_shape(&format!("{at}.shape"), &b.shape)?;
+
             estimate += b.shape.estimated_count();
         }
         // Bytes a particle costs during a run: state, neighbour list, bonds and scratch,
@@ -270,6 +314,7 @@ impl Scene {
                 ),
             ));
         }
+        self.units()?;
         Ok(())
     }
 

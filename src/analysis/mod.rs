@@ -1,0 +1,324 @@
+//! What an impact run produced: fragments and the debris cloud, in reduced units, in the
+//! seed's normalisation (by v0 and D) and, with `[units]`, in physical units.
+//!
+//! A run folder holds the final state as `final.lammpstrj` (one dump frame) and the
+//! intact bonds as `bonds.tsv`; `hvi-dem analyze DIR` reads them back, so analysing a
+//! finished run gives the same numbers as the analysis at its end.
+
+pub mod cloud;
+pub mod fragments;
+mod impact;
+pub mod picture;
+
+use std::io::{BufRead, BufReader, Write};
+use std::path::Path;
+
+use nalgebra::Vector3;
+use serde::Serialize;
+
+pub use cloud::Cloud;
+pub use fragments::FragmentStats;
+pub use impact::Impact;
+
+use crate::error::Error;
+use crate::io::dump;
+use crate::scene::Scene;
+use crate::units::Units;
+
+/// The state an analysis needs: 0-based particles with positions (σ), velocities (σ/τ),
+/// body indices and the intact bonds.
+#[derive(Debug, Clone, Default)]
+pub struct Snapshot {
+    pub step: u64,
+    pub pos: Vec<Vector3<f64>>,
+    pub vel: Vec<Vector3<f64>>,
+    pub body: Vec<u32>,
+    pub bonds: Vec<[u32; 2]>,
+}
+
+/// Everything measured on one snapshot.
+#[derive(Debug, Clone, Serialize)]
+pub struct Analysis {
+    pub impact: Impact,
+    pub t_over_d: f64,
+    /// Simulated time of the snapshot (τ).
+    pub time: f64,
+    /// Momentum-plug estimate of the cloud's speed, `v0 / (1 + 1.5 t/D)` (σ/τ): the
+    /// projectile's momentum shared with the plate disc it punches out (mass ratio
+    /// `(π D² t/4) / (π D³/6) = 1.5 t/D`).
+    pub plug_speed: f64,
+    /// The debris cloud; None when nothing is behind the plate.
+    pub cloud: Option<Cloud>,
+    /// Fragments of the projectile's material.
+    pub projectile: FragmentStats,
+    /// Fragments among the cloud's particles (projectile and plate material). The cloud is
+    /// every particle behind the plate's initial rear face except the plate's largest
+    /// fragment (the perforated plate, which dishes behind its old face).
+    pub cloud_fragments: FragmentStats,
+    /// Fragment (component) label of every particle.
+    #[serde(skip)]
+    pub label: Vec<u32>,
+    /// Physical values, when the scene has `[units]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub physical: Option<Physical>,
+}
+
+/// The headline numbers in physical units.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Physical {
+    pub v0_km_s: f64,
+    pub diameter_mm: f64,
+    pub thickness_mm: f64,
+    pub time_us: f64,
+    pub v_a_km_s: Option<f64>,
+    pub v_cm_km_s: Option<f64>,
+    pub l_a_mm: Option<f64>,
+    pub l_r_mm: Option<f64>,
+    pub largest_projectile_fragment_g: f64,
+}
+
+/// Analyse `snap` of `scene` at simulated time `time` (τ).
+pub fn analyze(scene: &Scene, snap: &Snapshot, time: f64) -> Result<Analysis, Error> {
+    let impact = Impact::of(scene)?;
+    let r_eq = scene.material.r_eq();
+    let frame = cloud::Frame {
+        axis: Vector3::from(impact.axis),
+        origin: Vector3::from(impact.origin),
+        rear: impact.rear,
+        v0: impact.v0,
+        diameter: impact.diameter,
+    };
+    let label = fragments::components(snap.pos.len(), &snap.bonds);
+    let remnant = plate_remnant(&label, &snap.body, impact.plate);
+    // The cloud: behind the plate's initial rear face, not part of the plate's remnant.
+    let members: Vec<usize> = (0..snap.pos.len())
+        .filter(|&i| Some(label[i]) != remnant && cloud::depth(&frame, &snap.pos[i]) > 0.0)
+        .collect();
+    let pick = |v: &[Vector3<f64>]| members.iter().map(|&i| v[i]).collect::<Vec<_>>();
+    let cloud = cloud::measure(&frame, &pick(&snap.pos), &pick(&snap.vel), cloud::QUANTILE);
+    let own = (0..snap.pos.len()).filter(|&i| snap.body[i] as usize == impact.projectile);
+    let projectile = fragments::stats(&fragments::sizes(&label, own), r_eq);
+    let cloud_fragments = fragments::stats(&fragments::sizes(&label, members.into_iter()), r_eq);
+    let physical = scene
+        .units()?
+        .map(|u| physical(&u, &impact, &cloud, &projectile, time, scene));
+    Ok(Analysis {
+        impact,
+        t_over_d: impact.t_over_d(),
+        time,
+        plug_speed: impact.v0 / (1.0 + 1.5 * impact.t_over_d()),
+        cloud,
+        projectile,
+        cloud_fragments,
+        label,
+        physical,
+    })
+}
+
+/// Label of the plate's largest fragment (the perforated plate still held by its rim).
+fn plate_remnant(label: &[u32], body: &[u32], plate: usize) -> Option<u32> {
+    let mut count = std::collections::HashMap::new();
+    for (l, _) in label.iter().zip(body).filter(|(_, &b)| b as usize == plate) {
+        *count.entry(*l).or_insert(0usize) += 1;
+    }
+    count
+        .into_iter()
+        .max_by_key(|&(l, n)| (n, std::cmp::Reverse(l)))
+        .map(|(l, _)| l)
+}
+
+fn physical(
+    u: &Units,
+    i: &Impact,
+    c: &Option<Cloud>,
+    p: &FragmentStats,
+    time: f64,
+    scene: &Scene,
+) -> Physical {
+    let largest = p.largest_fraction * p.particles as f64 * scene.material.mass;
+    Physical {
+        v0_km_s: i.v0 * u.velocity_km_s,
+        diameter_mm: i.diameter * u.length_mm,
+        thickness_mm: i.thickness * u.length_mm,
+        time_us: time * u.time_us,
+        v_a_km_s: c.map(|c| c.v_a * u.velocity_km_s),
+        v_cm_km_s: c.map(|c| c.v_cm * u.velocity_km_s),
+        l_a_mm: c.map(|c| c.l_a * u.length_mm),
+        l_r_mm: c.map(|c| c.l_r * u.length_mm),
+        largest_projectile_fragment_g: largest * u.mass_g,
+    }
+}
+
+impl Analysis {
+    /// The headline numbers as printable lines.
+    pub fn describe(&self) -> String {
+        let mut s = format!(
+            "impact: t/D = {:.4}, v0 = {:.4} σ/τ, D = {:.3} σ, t = {:.3} σ; snapshot at {:.3} τ",
+            self.t_over_d, self.impact.v0, self.impact.diameter, self.impact.thickness, self.time
+        );
+        let p = &self.projectile;
+        s += &format!(
+            "\nprojectile fragments: {} (largest {:.4} of its mass, degree of fragmentation {:.4}); slope of N(≥L) {} (NASA SBM {})",
+            p.count,
+            p.largest_fraction,
+            p.degree,
+            p.slope.map_or("n/a".into(), |v| format!("{v:.3}")),
+            fragments::NASA_SBM_SLOPE
+        );
+        match &self.cloud {
+            Some(c) => {
+                s += &format!(
+                    "\ncloud ({} particles, Q{:.0}): v_a/v0 = {:.4}, v_cm/v0 = {:.4} (plug estimate {:.4}), L_a/D = {:.4}, L_r/D = {:.4}, R = L_a/L_r = {:.4}; {} fragments, slope {}",
+                    c.particles,
+                    c.quantile * 100.0,
+                    c.v_a_over_v0,
+                    c.v_cm_over_v0,
+                    self.plug_speed / self.impact.v0,
+                    c.l_a_over_d,
+                    c.l_r_over_d,
+                    c.ratio,
+                    self.cloud_fragments.count,
+                    self.cloud_fragments
+                        .slope
+                        .map_or("n/a".into(), |v| format!("{v:.3}"))
+                )
+            }
+            None => s += "\ncloud: no particle behind the plate",
+        }
+        if let Some(ph) = &self.physical {
+            s += &format!(
+                "\nphysical: v0 = {:.3} km/s, D = {:.3} mm, t = {:.3} mm, at {:.3} µs; largest projectile fragment {:.4e} g",
+                ph.v0_km_s, ph.diameter_mm, ph.thickness_mm, ph.time_us, ph.largest_projectile_fragment_g
+            );
+            if let (Some(va), Some(vc), Some(la), Some(lr)) =
+                (ph.v_a_km_s, ph.v_cm_km_s, ph.l_a_mm, ph.l_r_mm)
+            {
+                s += &format!(
+                    "\nphysical cloud: v_a = {va:.3} km/s, v_cm = {vc:.3} km/s, L_a = {la:.2} mm, L_r = {lr:.2} mm"
+                );
+            }
+        }
+        s
+    }
+
+    /// Write `analysis.json`, `fragments.tsv` and the side view `cloud.png` into `dir`.
+    pub fn write(&self, dir: &Path, snap: &Snapshot) -> Result<(), Error> {
+        let p = dir.join("analysis.json");
+        let json = serde_json::to_string_pretty(self).expect("analysis serialises");
+        std::fs::write(&p, json + "\n").map_err(|e| Error::io(&p, e))?;
+        let p = dir.join("fragments.tsv");
+        let mut t = String::from("# set\tL_sigma\tN_ge_L\n");
+        for (set, st) in [
+            ("projectile", &self.projectile),
+            ("cloud", &self.cloud_fragments),
+        ] {
+            for (l, n) in &st.cumulative {
+                t += &format!("{set}\t{l}\t{n}\n");
+            }
+        }
+        std::fs::write(&p, t).map_err(|e| Error::io(&p, e))?;
+        let p = dir.join("cloud.png");
+        picture::side_view(&p, self, snap)
+    }
+}
+
+/// Write the final state of a run: `final.lammpstrj` and `bonds.tsv` (1-based ids).
+pub fn write_final(dir: &Path, sys: &crate::system::System, step: u64) -> Result<(), Error> {
+    let p = dir.join("final.lammpstrj");
+    let mut w = std::io::BufWriter::new(std::fs::File::create(&p).map_err(|e| Error::io(&p, e))?);
+    dump::write_frame(&mut w, step, sys).map_err(|e| Error::io(&p, e))?;
+    w.flush().map_err(|e| Error::io(&p, e))?;
+    let p = dir.join("bonds.tsv");
+    let mut w = std::io::BufWriter::new(std::fs::File::create(&p).map_err(|e| Error::io(&p, e))?);
+    writeln!(w, "# intact bonds at step {step}: id_i id_j").map_err(|e| Error::io(&p, e))?;
+    for b in &sys.bonds {
+        writeln!(w, "{} {}", b.i + 1, b.j + 1).map_err(|e| Error::io(&p, e))?;
+    }
+    w.flush().map_err(|e| Error::io(&p, e))
+}
+
+/// The snapshot of a snapshot's system (the engine's state).
+pub fn snapshot_of(sys: &crate::system::System, step: u64) -> Snapshot {
+    Snapshot {
+        step,
+        pos: sys.pos.clone(),
+        vel: sys.vel.clone(),
+        body: sys.body.clone(),
+        bonds: sys.bonds.iter().map(|b| [b.i, b.j]).collect(),
+    }
+}
+
+/// Read a finished run folder: its scene and final snapshot.
+pub fn read_run(dir: &Path) -> Result<(Scene, Snapshot), Error> {
+    let shown = dir.display();
+    if !dir.is_dir() {
+        return Err(Error::Input(format!(
+            "{shown}: not a folder; give a run folder written by `hvi-dem run`"
+        )));
+    }
+    let scene = Scene::load(&dir.join("scene.toml"))?;
+    let p = dir.join("final.lammpstrj");
+    let f = std::fs::File::open(&p).map_err(|e| {
+        Error::Input(format!(
+            "{}: {e}; the run folder lacks its final state (rerun it with this version)",
+            p.display()
+        ))
+    })?;
+    let frame = dump::read_frames(BufReader::new(f), &p.display().to_string())
+        .map_err(Error::Input)?
+        .pop()
+        .expect("read_frames returns at least one frame");
+    let n = frame.ids.len();
+    if frame
+        .ids
+        .iter()
+        .enumerate()
+        .any(|(k, &id)| id != k as u64 + 1)
+    {
+        return Err(Error::Input(format!(
+            "{}: atom ids are not 1..{n}",
+            p.display()
+        )));
+    }
+    let p = dir.join("bonds.tsv");
+    let f = std::fs::File::open(&p).map_err(|e| {
+        Error::Input(format!(
+            "{}: {e}; the run folder lacks its final bonds (rerun it with this version)",
+            p.display()
+        ))
+    })?;
+    let mut bonds = Vec::new();
+    for (k, line) in BufReader::new(f).lines().enumerate() {
+        let line = line.map_err(|e| Error::io(&p, e))?;
+        if line.starts_with('#') || line.trim().is_empty() {
+            continue;
+        }
+        let ids: Vec<u64> = line
+            .split_whitespace()
+            .map(|t| t.parse::<u64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| {
+                Error::Input(format!("{}:{}: expected two atom ids", p.display(), k + 1))
+            })?;
+        match ids[..] {
+            [i, j] if (1..=n as u64).contains(&i) && (1..=n as u64).contains(&j) => {
+                bonds.push([(i - 1) as u32, (j - 1) as u32])
+            }
+            _ => {
+                return Err(Error::Input(format!(
+                    "{}:{}: expected two atom ids in 1..{n}",
+                    p.display(),
+                    k + 1
+                )))
+            }
+        }
+    }
+    let snap = Snapshot {
+        step: frame.step,
+        pos: frame.pos.iter().map(|&x| Vector3::from(x)).collect(),
+        vel: frame.vel.iter().map(|&v| Vector3::from(v)).collect(),
+        body: frame.types.iter().map(|&t| t.saturating_sub(1)).collect(),
+        bonds,
+    };
+    Ok((scene, snap))
+}

@@ -29,5 +29,6 @@ pub mod neighbor;
 pub mod run;
 pub mod scene;
 pub mod stability;
+pub mod sweep;
 pub mod system;
 pub mod units;

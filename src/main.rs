@@ -43,6 +43,14 @@ enum Command {
         /// Run folder written by `hvi-dem run`.
         dir: PathBuf,
     },
+    /// Run a parameter sweep (resumable; points in parallel) and write OUT/table.csv.
+    Sweep {
+        /// Sweep file (TOML).
+        sweep: PathBuf,
+        /// Output folder [default: out/sweeps/NAME].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Print a scene to edit.
     Scene {
         /// The embedded default scene.
@@ -115,6 +123,24 @@ fn dispatch(command: Command) -> Result<(), Error> {
                 println!("{}", u.describe());
             }
             println!("{}", a.describe());
+            Ok(())
+        }
+        Command::Sweep { sweep, out } => {
+            let (spec, base) = hvi_dem::sweep::SweepSpec::load(&sweep)?;
+            let out = out.unwrap_or_else(|| Path::new("out/sweeps").join(&spec.name));
+            let started = std::time::Instant::now();
+            let outcomes = hvi_dem::sweep::sweep(&spec, &base, &out)?;
+            println!("{}", hvi_dem::sweep::TABLE_HEADER);
+            for o in &outcomes {
+                println!("{}", hvi_dem::sweep::row(o));
+            }
+            println!(
+                "{} points ({} resumed) in {:.1} s; table in {}",
+                outcomes.len(),
+                outcomes.iter().filter(|o| o.resumed).count(),
+                started.elapsed().as_secs_f64(),
+                out.join("table.csv").display()
+            );
             Ok(())
         }
         Command::Scene { default } => {

@@ -1,0 +1,149 @@
+//! The study's pipeline end to end on small impacts: physical units, run-folder analysis,
+//! sweeps (and their resumption).
+
+use std::path::PathBuf;
+
+use hvi_dem::analysis::{analyze, read_run};
+use hvi_dem::run::{run, RunOptions};
+use hvi_dem::scene::Scene;
+use hvi_dem::sweep::{sweep, SweepSpec};
+
+const SMALL: &str = r#"
+name = "small"
+seed = 7
+[breaking]
+r_cut = 1.5
+[run]
+dt = 0.002
+steps = 600
+[units]
+projectile_diameter = 5.0
+[[body]]
+name = "plate"
+shape = { kind = "disc", diameter = 15.0, layers = 2 }
+[[body]]
+name = "projectile"
+shape = { kind = "sphere", diameter = 5.0 }
+center = [0.0, 0.0, 5.0]
+velocity_km_s = [0.0, 0.0, -6.5]
+temperature = 0.0001
+"#;
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hvi-dem-study-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn quiet() -> RunOptions {
+    RunOptions {
+        overwrite: true,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn speeds_in_km_s_are_mach_matched() {
+    let s = Scene::from_toml(SMALL, "small").unwrap();
+    // U = 6.42 / sqrt(72) km/s per σ/τ.
+    let v = s.bodies[1].velocity[2];
+    assert!((v + 6.5 / (6.42 / 72f64.sqrt())).abs() < 1e-12, "v = {v}");
+    let u = s.units().unwrap().unwrap();
+    // D = 5 spacings of 2^(1/6) σ is 5 mm.
+    assert!((u.length_mm * 5.0 * 2f64.powf(1.0 / 6.0) - 5.0).abs() < 1e-12);
+    let no_units = SMALL.replace("[units]\nprojectile_diameter = 5.0\n", "");
+    let e = Scene::from_toml(&no_units, "x").unwrap_err();
+    assert!(
+        e.to_string().contains("velocity_km_s") && e.exit_code() == 2,
+        "{e}"
+    );
+    let both = SMALL.replace(
+        "velocity_km_s = [0.0, 0.0, -6.5]",
+        "velocity_km_s = [0.0, 0.0, -6.5]\nvelocity = [0.0, 0.0, -1.0]",
+    );
+    let e = Scene::from_toml(&both, "x").unwrap_err();
+    assert!(e.to_string().contains("not both"), "{e}");
+}
+
+#[test]
+fn run_folder_analysis_matches_the_end_of_run_analysis() {
+    let s = Scene::from_toml(SMALL, "small").unwrap();
+    let out = tmp("run");
+    let summary = run(&s, &out, &quiet()).unwrap();
+    let at_end = summary.analysis.expect("an impact scene is analysed");
+    assert!(summary.units.is_some());
+    for f in [
+        "analysis.json",
+        "fragments.tsv",
+        "cloud.png",
+        "final.lammpstrj",
+        "bonds.tsv",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let png = std::fs::read(out.join("cloud.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let (scene, snap) = read_run(&out).unwrap();
+    assert_eq!(snap.bonds.len(), summary.bonds_final);
+    let again = analyze(&scene, &snap, snap.step as f64 * scene.run.dt).unwrap();
+    assert_eq!(
+        serde_json::to_string(&again).unwrap(),
+        serde_json::to_string(&at_end).unwrap()
+    );
+    // The projectile went through the plate: there is a cloud, moving away from it.
+    let c = at_end.cloud.expect("a cloud behind the plate");
+    assert!(c.v_a_over_v0 > 0.2 && c.v_a_over_v0 < 1.5, "{c:?}");
+    assert!(at_end.physical.unwrap().v0_km_s - 6.5 < 1e-9);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn analyze_refuses_a_folder_without_final_state() {
+    let out = tmp("empty");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(
+        out.join("scene.toml"),
+        Scene::from_toml(SMALL, "s").unwrap().to_toml(),
+    )
+    .unwrap();
+    let e = read_run(&out).unwrap_err();
+    assert!(
+        e.to_string().contains("final.lammpstrj") && e.exit_code() == 2,
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn sweep_runs_points_in_parallel_and_resumes() {
+    let dir = tmp("sweep");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("base.toml"), SMALL).unwrap();
+    std::fs::write(
+        dir.join("s.toml"),
+        "name = 's'\nbase = 'base.toml'\nthreads = 2\n[grid]\nt_over_d = [0.2, 0.4]\nkappa = [100.0]\n",
+    )
+    .unwrap();
+    let (spec, base) = SweepSpec::load(&dir.join("s.toml")).unwrap();
+    let out = dir.join("out");
+    let first = sweep(&spec, &base, &out).unwrap();
+    assert_eq!(first.len(), 2);
+    assert!(first.iter().all(|o| !o.resumed));
+    // t/D = round(0.2·5)/5 and round(0.4·5)/5.
+    assert!((first[0].analysis.t_over_d - 0.2).abs() < 1e-12);
+    assert!((first[1].analysis.t_over_d - 0.4).abs() < 1e-12);
+    let table = std::fs::read_to_string(out.join("table.csv")).unwrap();
+    assert_eq!(table.lines().count(), 3);
+    // Interrupt: remove one point's folder; only that one reruns.
+    std::fs::remove_dir_all(out.join("points/p0001")).unwrap();
+    let second = sweep(&spec, &base, &out).unwrap();
+    assert!(second[0].resumed && !second[1].resumed);
+    assert_eq!(
+        std::fs::read_to_string(out.join("table.csv"))
+            .unwrap()
+            .lines()
+            .nth(1),
+        table.lines().nth(1)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

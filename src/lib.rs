@@ -19,6 +19,7 @@
 
 pub mod analysis;
 pub mod build;
+pub mod calibrate;
 pub mod error;
 pub mod forces;
 pub mod integrate;

@@ -51,6 +51,14 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Fit ε, κ, r_cut to target observables of a reference impact (bounded runs).
+    Calibrate {
+        /// Calibration file (TOML).
+        spec: PathBuf,
+        /// Output folder [default: out/calibrations/NAME].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Print a scene to edit.
     Scene {
         /// The embedded default scene.
@@ -141,6 +149,26 @@ fn dispatch(command: Command) -> Result<(), Error> {
                 started.elapsed().as_secs_f64(),
                 out.join("table.csv").display()
             );
+            Ok(())
+        }
+        Command::Calibrate { spec, out } => {
+            let (spec, base) = hvi_dem::calibrate::CalibrationSpec::load(&spec)?;
+            let out = out.unwrap_or_else(|| Path::new("out/calibrations").join(&spec.name));
+            let evals = hvi_dem::calibrate::calibrate(&spec, &base, &out)?;
+            let best = hvi_dem::calibrate::best(&evals);
+            println!(
+                "{} runs; best misfit Σ((obs − target)/target)² = {:.4e}",
+                evals.len(),
+                best.misfit
+            );
+            for (k, v) in &best.params {
+                println!("  {k} = {v:.6}");
+            }
+            for (k, t) in &spec.target {
+                let o = best.observed[k];
+                println!("  {k}: {o:.4} (target {t}, {:+.2}%)", 100.0 * (o - t) / t);
+            }
+            println!("table in {}", out.join("calibration.csv").display());
             Ok(())
         }
         Command::Scene { default } => {

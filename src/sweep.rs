@@ -298,7 +298,9 @@ pub fn sweep(spec: &SweepSpec, base: &Scene, out: &Path) -> Result<Vec<Outcome>,
     Ok(outcomes)
 }
 
-fn run_point(p: &Point, scene: &Scene, dir: &Path) -> Result<Outcome, Error> {
+/// Run one point into `dir`, or read it back when `dir` holds a finished run of the same
+/// scene.
+pub fn run_point(p: &Point, scene: &Scene, dir: &Path) -> Result<Outcome, Error> {
     if dir.is_dir() {
         if let Ok((old, snap)) = read_run(dir) {
             if old == *scene {

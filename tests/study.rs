@@ -147,3 +147,53 @@ fn sweep_runs_points_in_parallel_and_resumes() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn calibration_recovers_parameters_whose_observables_it_is_given() {
+    use hvi_dem::calibrate::{best, calibrate, CalibrationSpec};
+    use hvi_dem::sweep::{point_scene, Point};
+    let dir = tmp("calib");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("base.toml"), SMALL).unwrap();
+    // The cube's centre is κ = sqrt(50·200) = 100, r_cut = 1.4: run it, then ask the
+    // calibration to reproduce its observables.
+    let s = point_scene(
+        &Scene::from_toml(SMALL, "s").unwrap(),
+        &Point {
+            kappa: Some(100.0),
+            r_cut: Some(1.4),
+            ..Default::default()
+        },
+        "truth",
+    )
+    .unwrap();
+    let truth = run(&s, &dir.join("truth"), &quiet())
+        .unwrap()
+        .analysis
+        .unwrap();
+    let c = truth.cloud.unwrap();
+    std::fs::write(
+        dir.join("c.toml"),
+        format!(
+            "name = 'c'\nbase = 'base.toml'\nthreads = 2\nmax_runs = 5\n[target]\nv_a_over_v0 = {}\nratio = {}\n[bounds]\nkappa = [50.0, 200.0]\nr_cut = [1.3, 1.5]\n",
+            c.v_a_over_v0, c.ratio
+        ),
+    )
+    .unwrap();
+    let (spec, base) = CalibrationSpec::load(&dir.join("c.toml")).unwrap();
+    let evals = calibrate(&spec, &base, &dir.join("out")).unwrap();
+    assert_eq!(evals.len(), 5, "the budget is spent, not exceeded");
+    let b = best(&evals);
+    assert!(b.misfit < 1e-20, "misfit {}", b.misfit);
+    assert!((b.params["kappa"] - 100.0).abs() < 1e-9 && (b.params["r_cut"] - 1.4).abs() < 1e-12);
+    let csv = std::fs::read_to_string(dir.join("out/calibration.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 6);
+    let bad = "name = 'c'\nmax_runs = 5\n[target]\nspeed = 1.0\n[bounds]\nkappa = [1.0, 2.0]\n";
+    std::fs::write(dir.join("bad.toml"), bad).unwrap();
+    let e = CalibrationSpec::load(&dir.join("bad.toml")).unwrap_err();
+    assert!(
+        e.to_string().contains("target.speed") && e.exit_code() == 2,
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -197,3 +197,49 @@ fn calibration_recovers_parameters_whose_observables_it_is_given() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Each example scene, cut to a quarter of its steps: it runs without blow-up, keeps its
+/// ledger, and the analysis finds the right projectile and plate.
+fn run_example(name: &str) -> hvi_dem::analysis::Analysis {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{name}.toml"));
+    let mut s = Scene::load(&path).unwrap();
+    s.run.steps = Some(s.steps() / 4);
+    let out = tmp(name);
+    let summary = run(&s, &out, &quiet()).unwrap();
+    assert!(
+        summary.max_relative_ledger_error < 1e-2,
+        "{name}: ledger error {}",
+        summary.max_relative_ledger_error
+    );
+    let _ = std::fs::remove_dir_all(&out);
+    summary.analysis.expect("an impact is analysed")
+}
+
+#[test]
+fn cylinder_example_strikes_face_on() {
+    let a = run_example("cylinder");
+    assert!((a.t_over_d - 5.0 / 13.0).abs() < 1e-12);
+    assert!(a.projectile.particles > 1000 && a.projectile.count >= 1);
+}
+
+#[test]
+fn oblique_example_flies_30_degrees_off_the_normal() {
+    let a = run_example("oblique");
+    let n = a.impact.axis;
+    let angle = (-n[2]).acos().to_degrees();
+    assert!((angle - 30.0).abs() < 0.01, "angle {angle}");
+    assert_eq!(a.impact.normal, [0.0, 0.0, -1.0]);
+    assert!((a.physical.unwrap().v0_km_s - 6.5).abs() < 1e-3);
+}
+
+#[test]
+fn whipple_example_strikes_the_bumper_first() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/whipple.toml");
+    let s = Scene::load(&path).unwrap();
+    let a = run_example("whipple");
+    assert_eq!(s.bodies[a.impact.plate].name, "bumper");
+    assert!((a.t_over_d - 2.0 / 13.0).abs() < 1e-12);
+    // The intact rear wall is not cloud: the cloud is far smaller than the wall.
+    let wall = s.bodies[1].shape.sites(s.material.r_eq()).offsets.len();
+    assert!(a.cloud.map_or(0, |c| c.particles) < wall / 2);
+}

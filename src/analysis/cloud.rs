@@ -1,11 +1,13 @@
 //! The debris cloud behind the plate, from one snapshot.
 //!
 //! With impact axis `n̂` (the projectile's direction of flight), axis origin `o` (the
-//! projectile's initial centre) and the plate's initial rear face at `x·n̂ = s_rear`:
-//! - a particle is in the cloud when its axial depth `s = x·n̂ − s_rear` is > 0 (it is
-//!   behind where the rear face was) and it is not part of the plate's largest fragment
-//!   (the caller leaves the perforated plate out: [`super::analyze`]);
-//! - axial speed `u = v·n̂`, radial distance `ρ = |(x − o) − ((x − o)·n̂) n̂|`;
+//! projectile's initial centre), plate normal `ẑ'` (away from the projectile; `= n̂` at
+//! normal incidence) and the plate's initial rear face at `x·ẑ' = s_rear`:
+//! - a particle is in the cloud when `x·ẑ' − s_rear > 0` (it is behind where the rear
+//!   face was) and it is not part of the plate's largest fragment (the caller leaves the
+//!   perforated plate out: [`super::analyze`]);
+//! - axial depth `s = x·n̂ − s_rear`, axial speed `u = v·n̂`, radial distance
+//!   `ρ = |(x − o) − ((x − o)·n̂) n̂|` (from the line of flight);
 //! - `v_a` (leading-edge axial expansion speed) = `Q_q(u)`;
 //! - `L_a` (axial length) = `Q_q(s) − Q_{1−q}(s)`;
 //! - `L_r` (radial extent, a diameter) = `2 Q_q(ρ)`; `R = L_a / L_r`;
@@ -61,15 +63,16 @@ pub fn quantile(v: &mut [f64], q: f64) -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame {
     pub axis: Vector3<f64>,
+    pub normal: Vector3<f64>,
     pub origin: Vector3<f64>,
     pub rear: f64,
     pub v0: f64,
     pub diameter: f64,
 }
 
-/// Whether a particle at `x` is in the cloud, and its axial depth.
+/// Depth of `x` behind the plate's initial rear face, along the plate normal (σ).
 pub fn depth(f: &Frame, x: &Vector3<f64>) -> f64 {
-    x.dot(&f.axis) - f.rear
+    x.dot(&f.normal) - f.rear
 }
 
 /// Measure the cloud of particles at `pos` with velocities `vel`; None when no particle
@@ -79,10 +82,9 @@ pub fn measure(f: &Frame, pos: &[Vector3<f64>], vel: &[Vector3<f64>], q: f64) ->
     let mut u = Vec::new();
     let mut rho = Vec::new();
     for (x, v) in pos.iter().zip(vel) {
-        let d = depth(f, x);
-        if d > 0.0 {
+        if depth(f, x) > 0.0 {
             let r = x - f.origin;
-            s.push(d);
+            s.push(x.dot(&f.axis) - f.rear);
             u.push(v.dot(&f.axis));
             rho.push((r - r.dot(&f.axis) * f.axis).norm());
         }
@@ -118,6 +120,7 @@ mod tests {
     fn frame() -> Frame {
         Frame {
             axis: Vector3::new(0.0, 0.0, -1.0),
+            normal: Vector3::new(0.0, 0.0, -1.0),
             origin: Vector3::new(0.0, 0.0, 20.0),
             rear: 3.0, // rear face at z = -3
             v0: 10.0,

@@ -31,8 +31,11 @@ pub struct Impact {
     pub diameter: f64,
     /// Plate thickness t (σ).
     pub thickness: f64,
-    /// Position of the plate's rear face along the axis, `max_i (x_i·n̂)` over the plate's
-    /// initial lattice sites (σ), and of the impact point across it (σ).
+    /// Plate normal pointing away from the projectile, `sign(n̂_z)·ẑ` (plates lie in the
+    /// x–y plane).
+    pub normal: [f64; 3],
+    /// Position of the plate's rear face along the normal, `max_i (x_i·normal)` over the
+    /// plate's initial lattice sites (σ).
     pub rear: f64,
     /// The axis passes through this point (the projectile's initial centre).
     pub origin: [f64; 3],
@@ -79,19 +82,27 @@ impl Impact {
             Shape::Sphere { diameter } | Shape::Cylinder { diameter, .. } => diameter * a,
             Shape::Points { .. } => a,
         };
+        if n.z.abs() < 1e-9 {
+            return Err(Error::field(
+                format!("body[{projectile}].velocity"),
+                "the projectile flies parallel to the plate (plates lie in the x–y plane); give it a z component",
+            ));
+        }
+        let normal = Vector3::new(0.0, 0.0, n.z.signum());
         let centre = Vector3::from(target.center);
         let rear = target
             .shape
             .sites(a)
             .offsets
             .iter()
-            .map(|o| (centre + Vector3::from(*o)).dot(&n))
+            .map(|o| (centre + Vector3::from(*o)).dot(&normal))
             .fold(f64::NEG_INFINITY, f64::max);
         Ok(Impact {
             projectile,
             plate,
             v0,
             axis: n.into(),
+            normal: normal.into(),
             diameter,
             thickness,
             rear,

@@ -52,8 +52,9 @@ pub struct Analysis {
     /// Fragments of the projectile's material.
     pub projectile: FragmentStats,
     /// Fragments among the cloud's particles (projectile and plate material). The cloud is
-    /// every particle behind the plate's initial rear face except the plate's largest
-    /// fragment (the perforated plate, which dishes behind its old face).
+    /// every particle behind the plate's initial rear face except the largest fragment of
+    /// each body other than the projectile (the perforated plate, which dishes behind its
+    /// old face, and any rear wall).
     pub cloud_fragments: FragmentStats,
     /// Fragment (component) label of every particle.
     #[serde(skip)]
@@ -83,16 +84,21 @@ pub fn analyze(scene: &Scene, snap: &Snapshot, time: f64) -> Result<Analysis, Er
     let r_eq = scene.material.r_eq();
     let frame = cloud::Frame {
         axis: Vector3::from(impact.axis),
+        normal: Vector3::from(impact.normal),
         origin: Vector3::from(impact.origin),
         rear: impact.rear,
         v0: impact.v0,
         diameter: impact.diameter,
     };
     let label = fragments::components(snap.pos.len(), &snap.bonds);
-    let remnant = plate_remnant(&label, &snap.body, impact.plate);
-    // The cloud: behind the plate's initial rear face, not part of the plate's remnant.
+    // The cloud: behind the plate's initial rear face, not part of the largest fragment of
+    // any body but the projectile (the perforated plate; a Whipple shield's rear wall).
+    let remnants: Vec<u32> = (0..scene.bodies.len())
+        .filter(|&k| k != impact.projectile)
+        .filter_map(|k| largest_fragment(&label, &snap.body, k))
+        .collect();
     let members: Vec<usize> = (0..snap.pos.len())
-        .filter(|&i| Some(label[i]) != remnant && cloud::depth(&frame, &snap.pos[i]) > 0.0)
+        .filter(|&i| !remnants.contains(&label[i]) && cloud::depth(&frame, &snap.pos[i]) > 0.0)
         .collect();
     let pick = |v: &[Vector3<f64>]| members.iter().map(|&i| v[i]).collect::<Vec<_>>();
     let cloud = cloud::measure(&frame, &pick(&snap.pos), &pick(&snap.vel), cloud::QUANTILE);
@@ -115,10 +121,11 @@ pub fn analyze(scene: &Scene, snap: &Snapshot, time: f64) -> Result<Analysis, Er
     })
 }
 
-/// Label of the plate's largest fragment (the perforated plate still held by its rim).
-fn plate_remnant(label: &[u32], body: &[u32], plate: usize) -> Option<u32> {
+/// Label of the largest fragment of body `k` (for a plate: the perforated plate still
+/// held by its rim).
+fn largest_fragment(label: &[u32], body: &[u32], k: usize) -> Option<u32> {
     let mut count = std::collections::HashMap::new();
-    for (l, _) in label.iter().zip(body).filter(|(_, &b)| b as usize == plate) {
+    for (l, _) in label.iter().zip(body).filter(|(_, &b)| b as usize == k) {
         *count.entry(*l).or_insert(0usize) += 1;
     }
     count

@@ -1,6 +1,5 @@
-//! Side view of the debris cloud as a PNG: the particles projected onto the plane that
-//! holds the impact axis (x horizontal, the axis downwards — the projectile comes from
-//! the top), nearer particles drawn over farther ones, coloured by the size of the
+//! Side view of the debris cloud as a PNG: the particles projected onto the x–z plane
+//! (x horizontal, the plate normal downwards — the projectile comes from the top), nearer particles drawn over farther ones, coloured by the size of the
 //! fragment they belong to on a log scale: dark blue = single particles, yellow = the
 //! largest fragment. A grey line marks the plate's initial rear face.
 
@@ -33,7 +32,7 @@ pub fn ramp(t: f64) -> [u8; 3] {
 
 /// Write the side view of `snap` to `path`.
 pub fn side_view(path: &Path, a: &Analysis, snap: &Snapshot) -> Result<(), Error> {
-    let axis = Vector3::from(a.impact.axis);
+    let axis = Vector3::from(a.impact.normal);
     // Horizontal unit vector: x projected off the axis (y when the axis is along x).
     let e1 = {
         let x = Vector3::x();

@@ -42,12 +42,12 @@ by_cut = {c: sorted([r for r in fig5 if r["r_cut"] == c], key=lambda r: r["t_ove
 
 # --- Figures ---------------------------------------------------------------------------
 fig, ax = plt.subplots(figsize=(6, 4.2))
-for c, m in zip(cuts, "os^"):
+for c, m, col in zip(cuts, "os^", ["C0", "C3", "C2"]):
     rows = by_cut[c]
     ax.plot([r["t_over_d"] for r in rows], [r["v_a_over_v0"] for r in rows], m + "-",
-            label=f"v_a/v0, r_cut = {c:g} σ")
+            color=col, label=f"v_a/v0, r_cut = {c:g} σ")
     ax.plot([r["t_over_d"] for r in rows], [r["v_cm_over_v0"] for r in rows], m + ":",
-            mfc="none", label=f"v_cm/v0, r_cut = {c:g} σ")
+            color=col, mfc="none", label=f"v_cm/v0, r_cut = {c:g} σ")
 td = [r["t_over_d"] for r in by_cut[cuts[0]]]
 ax.plot(td, [1 / (1 + 1.5 * t) for t in td], "k--", label="plug: 1/(1 + 1.5 t/D)")
 ax.set_xlabel("t/D")
@@ -112,8 +112,8 @@ fig.savefig(rep / "fragments.png", dpi=120)
 
 shutil.copy(out / "default/cloud.png", rep / "cloud_default.png")
 p006 = [r for r in by_cut[min(cuts)] if abs(r["t_over_d"] - 0.06) < 0.01][0]
-shutil.copy(out / "fig5/points" / p041["point"] / "cloud.png", rep / "cloud_rcut1.3_td0.41.png")
-shutil.copy(out / "fig5/points" / p006["point"] / "cloud.png", rep / "cloud_rcut1.3_td0.06.png")
+shutil.copy(out / "fig5/points" / p041["point"] / "cloud.png", rep / "cloud_calibrated_td0.41.png")
+shutil.copy(out / "fig5/points" / p006["point"] / "cloud.png", rep / "cloud_calibrated_td0.06.png")
 
 # --- Checks ----------------------------------------------------------------------------
 def verdict(ok):
@@ -137,13 +137,19 @@ w("None. No measured debris-cloud velocity, length or fragment count is used any
   "comparison only.\n")
 w("## Set-up\n")
 w("Default material ε = 1, κ = 100 ε/σ², `lammps` break rule, dt = 0.002 τ; projectile "
-  "a sphere of D = 17 lattice spacings (2109 particles), plate a disc 51 spacings across, "
-  "t/D = layers/17; each run lasts 3000 steps × (D/17)·(8.6 σ/τ / v0), i.e. until the "
-  "projectile has flown about 2.7 of its own diameters past first contact. Cloud measures use the 99th "
+  "a sphere of D = 17 lattice spacings, plate a disc 51 spacings across, "
+  "t/D = layers/17; each run lasts 3000 steps × (D/17)·(8.6 σ/τ / v0) of dt = 0.002 τ, in which "
+  "the projectile's initial speed would carry it 51.6·(D/17) σ ≈ 2.7 D (it starts 2.2 σ "
+  "from the plate). Cloud measures use the 99th "
   "percentile (src/analysis/cloud.rs): v_a = Q99 of axial speed, L_a = Q99 − Q1 of "
   "axial depth, L_r = 2·Q99 of distance from the axis, over the particles behind the "
   "plate's initial rear face that are not part of the perforated plate.\n")
-w(f"Wall times on this 2-core machine (2 points at a time): "
+cpu = {"fig5": fig5, "thin": thin, "resolution": res, "calibrate": cal}
+w("Run times on this shared 2-core machine, two points at a time: the default scene "
+  f"{default_summary['wall_seconds']:.0f} s; summed over each sweep's points (each point's own "
+  "wall time, kept when a rerun resumes it): "
+  + ", ".join(f"{k} {sum(r['wall_seconds'] for r in t):.0f} s ({len(t)} runs)" for k, t in cpu.items())
+  + ". Last regeneration, elapsed: "
   + ", ".join(f"{k} {float(v):.0f} s" for k, v in wall.items()) + ".\n")
 
 w("## 1. v_a/v0 falls as t/D rises (Fig. 5)\n")
@@ -179,12 +185,14 @@ for c in cuts:
       f"fragments, largest {r['projectile_largest_fraction']:.3f} of its mass — {verdict(ok)}.")
 w(f"- Default scene (r_cut 1.5, t/D 0.412, 6.5 km/s): largest fragment "
   f"{default['projectile']['largest_fraction']:.3f}, {default['projectile']['count']} fragments.")
-w("\nWith the default r_cut = 1.5 σ (bonds survive 34% strain) the projectile stays "
-  "whole; at r_cut = 1.3 σ (16% strain) it breaks up. The failure length, not κ, "
+r_eq = 2 ** (1 / 6)
+w(f"\nWith the default r_cut = {cuts[0]:g} σ (bonds survive {(cuts[0] - r_eq) / r_eq:.0%} strain) "
+  f"the projectile stays whole; at the calibrated r_cut = {min(cuts):g} σ "
+  f"({(min(cuts) - r_eq) / r_eq:.0%} strain) it breaks up. The failure length, more than κ, "
   "controls this (see the calibration below).\n")
-w("| default scene, t/D 0.41 | weaker bonds (r_cut 1.3), t/D 0.41 | r_cut 1.3, t/D 0.06 |")
+w(f"| default scene, t/D 0.41 | r_cut {min(cuts):g}, t/D 0.41, 6.7 km/s | r_cut {min(cuts):g}, t/D 0.06, 6.7 km/s |")
 w("|---|---|---|")
-w("| ![](cloud_default.png) | ![](cloud_rcut1.3_td0.41.png) | ![](cloud_rcut1.3_td0.06.png) |")
+w("| ![](cloud_default.png) | ![](cloud_calibrated_td0.41.png) | ![](cloud_calibrated_td0.06.png) |")
 w("\nSide views (x across, impact axis down, projectile from the top; colour = log of "
   "the size of the particle's fragment, dark = single particles, yellow = largest; grey "
   "line = the plate's initial rear face).\n")
@@ -237,7 +245,11 @@ for r in cal:
     w("| " + " | ".join(f"{r[k]:.4g}" for k in keys) + f" | {r['misfit']:.3g} | {r['wall_seconds']:.1f} |")
 best = min(cal, key=lambda r: r["misfit"])
 w(f"\nBest of {len(cal)} runs: " + ", ".join(f"{k} = {best[k]:.4g}" for k in keys)
-  + f", misfit {best['misfit']:.3g}.\n")
+  + f", misfit {best['misfit']:.3g}. The Fig. 5 and t/D = 0.05 sweeps above use "
+  f"r_cut = {min(cuts):g} (fig5.toml, thin.toml) beside the default {cuts[0]:g}"
+  + ("" if abs(best.get("r_cut", min(cuts)) - min(cuts)) < 1e-6 else
+     " — **this differs from the calibration's best: update fig5.toml and thin.toml**")
+  + ".\n")
 
 w("## Resolution used\n")
 w(f"Default scene: {default_summary['particles']} particles, {default_summary['steps']} steps, "

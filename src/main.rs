@@ -8,8 +8,22 @@ use clap::{Parser, Subcommand};
 
 use hvi_dem::error::Error;
 use hvi_dem::run::{run, RunOptions};
-use hvi_dem::scene::{Scene, DEFAULT_SCENE};
+use hvi_dem::scene::{memory_estimate, Scene, DEFAULT_SCENE};
 use hvi_dem::stability::{fastest_relative_speed, stability};
+
+/// Print a line to stdout. A closed pipe (`hvi-dem check x | head -1`) ends the program
+/// quietly instead of panicking; any other write error is reported.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($arg)*) {
+            if e.kind() != std::io::ErrorKind::BrokenPipe {
+                eprintln!("error: cannot write to stdout: {e}");
+            }
+            std::process::exit(if e.kind() == std::io::ErrorKind::BrokenPipe { 0 } else { 1 });
+        }
+    }};
+}
 
 #[derive(Parser)]
 #[command(
@@ -99,23 +113,27 @@ fn dispatch(command: Command) -> Result<(), Error> {
                 progress: std::io::stderr().is_terminal(),
             };
             let s = run(&scene, &out, &opts)?;
-            println!(
+            say!(
                 "scene {}: {} particles, {} bonds, {} steps of dt = {}",
-                s.scene, s.particles, s.bonds_initial, s.steps, s.dt
+                s.scene,
+                s.particles,
+                s.bonds_initial,
+                s.steps,
+                s.dt
             );
-            println!("bonds broken: {} ({} left)", s.bonds_broken, s.bonds_final);
-            println!(
+            say!("bonds broken: {} ({} left)", s.bonds_broken, s.bonds_final);
+            say!(
                 "relative ledger error: final {:.3e}, max {:.3e}",
                 s.last.relative_error(&s.initial),
                 s.max_relative_ledger_error
             );
             if let Some(u) = &s.units {
-                println!("{}", u.describe());
+                say!("{}", u.describe());
             }
             if let Some(a) = &s.analysis {
-                println!("{}", a.describe());
+                say!("{}", a.describe());
             }
-            println!(
+            say!(
                 "wall time {:.2} s, {:.3e} atom-steps/s; output in {}",
                 s.wall_seconds,
                 s.atom_steps_per_second,
@@ -128,9 +146,9 @@ fn dispatch(command: Command) -> Result<(), Error> {
             let a = hvi_dem::analysis::analyze(&scene, &snap, snap.step as f64 * scene.run.dt)?;
             a.write(&dir, &snap)?;
             if let Some(u) = scene.units()? {
-                println!("{}", u.describe());
+                say!("{}", u.describe());
             }
-            println!("{}", a.describe());
+            say!("{}", a.describe());
             Ok(())
         }
         Command::Sweep { sweep, out } => {
@@ -138,11 +156,11 @@ fn dispatch(command: Command) -> Result<(), Error> {
             let out = out.unwrap_or_else(|| Path::new("out/sweeps").join(&spec.name));
             let started = std::time::Instant::now();
             let outcomes = hvi_dem::sweep::sweep(&spec, &base, &out)?;
-            println!("{}", hvi_dem::sweep::TABLE_HEADER);
+            say!("{}", hvi_dem::sweep::TABLE_HEADER);
             for o in &outcomes {
-                println!("{}", hvi_dem::sweep::row(o));
+                say!("{}", hvi_dem::sweep::row(o));
             }
-            println!(
+            say!(
                 "{} points ({} resumed) in {:.1} s; table in {}",
                 outcomes.len(),
                 outcomes.iter().filter(|o| o.resumed).count(),
@@ -156,19 +174,19 @@ fn dispatch(command: Command) -> Result<(), Error> {
             let out = out.unwrap_or_else(|| Path::new("out/calibrations").join(&spec.name));
             let evals = hvi_dem::calibrate::calibrate(&spec, &base, &out)?;
             let best = hvi_dem::calibrate::best(&evals);
-            println!(
+            say!(
                 "{} runs; best misfit Σ((obs − target)/target)² = {:.4e}",
                 evals.len(),
                 best.misfit
             );
             for (k, v) in &best.params {
-                println!("  {k} = {v:.6}");
+                say!("  {k} = {v:.6}");
             }
             for (k, t) in &spec.target {
                 let o = best.observed[k];
-                println!("  {k}: {o:.4} (target {t}, {:+.2}%)", 100.0 * (o - t) / t);
+                say!("  {k}: {o:.4} (target {t}, {:+.2}%)", 100.0 * (o - t) / t);
             }
-            println!("table in {}", out.join("calibration.csv").display());
+            say!("table in {}", out.join("calibration.csv").display());
             Ok(())
         }
         Command::Scene { default } => {
@@ -177,7 +195,7 @@ fn dispatch(command: Command) -> Result<(), Error> {
                     "scene: say which scene to print: --default".into(),
                 ));
             }
-            print!("{DEFAULT_SCENE}");
+            say!("{}", DEFAULT_SCENE.trim_end());
             Ok(())
         }
         Command::Check { scene } => {
@@ -185,7 +203,7 @@ fn dispatch(command: Command) -> Result<(), Error> {
             let sys = scene.build()?;
             let st = stability(&scene.material, fastest_relative_speed(&sys.vel));
             let dt = scene.run.dt;
-            println!(
+            say!(
                 "scene {}: {} particles, {} bonds, {} bodies",
                 scene.name,
                 sys.len(),
@@ -194,20 +212,23 @@ fn dispatch(command: Command) -> Result<(), Error> {
             );
             for (k, name) in sys.body_names.iter().enumerate() {
                 let n = sys.body.iter().filter(|&&b| b as usize == k).count();
-                println!("  body[{k}] {name}: {n} particles");
+                say!("  body[{k}] {name}: {n} particles");
             }
-            println!("memory estimate: {:.1} MB", sys.len() as f64 * 600.0 / 1e6);
-            println!(
+            say!(
+                "memory estimate: {:.1} MB",
+                memory_estimate(sys.len() as f64) / 1e6
+            );
+            say!(
                 "stability: v_rel = {:.4} σ/τ, r_min = {:.4} σ, ω_bond = {:.3}, ω_contact = {:.3} (1/τ)",
                 st.v_rel, st.r_min, st.omega_bond, st.omega_contact
             );
-            println!(
+            say!(
                 "dt = {dt}: hard bound {:.4e}, accuracy bound {:.4e} ({})",
                 st.dt_hard,
                 st.dt_accurate,
                 verdict(dt, &st)
             );
-            println!(
+            say!(
                 "steps: {} (simulated time {} τ)",
                 scene.steps(),
                 scene.steps() as f64 * dt

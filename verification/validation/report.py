@@ -234,6 +234,21 @@ w(f"\nSuccessive changes of v_a/v0: " + ", ".join(f"{d:.4f}" for d in diffs)
 w("\nt/D differs slightly between resolutions (whole layers), which moves v_a/v0 by "
   "about the slope of §1 times the t/D difference.\n")
 
+w("## Scatter at fixed parameters\n")
+w("The default scene rerun with thermal-velocity seeds 1, 2, 3 (T = 10⁻⁴ ε/k_B; everything "
+  "else equal) shows how far a single run's measures move by chance:\n")
+w("| seed | v_a/v0 | v_cm/v0 | R | largest projectile fragment |")
+w("|---|---|---|---|---|")
+seeds = [("20261212 (default)", default)] + [
+    (str(k), json.loads((out / f"seed{k}/analysis.json").read_text())) for k in (1, 2, 3)]
+for name, a in seeds:
+    c = a["cloud"]
+    w(f"| {name} | {c['v_a_over_v0']:.4f} | {c['v_cm_over_v0']:.4f} | {c['ratio']:.3f} | "
+      f"{a['projectile']['largest_fraction']:.3f} |")
+vs = [a["cloud"]["v_a_over_v0"] for _, a in seeds]
+w(f"\nv_a/v0 spans {max(vs) - min(vs):.4f} over these four runs; differences between "
+  "resolutions (§5) smaller than that are not resolved by single runs.\n")
+
 w("## 6. Calibration (κ, r_cut) at t/D = 0.41, 6.5 km/s\n")
 w("`hvi-dem calibrate verification/validation/calibrate.toml`: targets are the seed's "
   "finding (largest projectile fragment 5% of its mass) and the plug speed "

@@ -18,6 +18,11 @@ timed() { # name, command...
 }
 : > "$out/wall.txt"
 timed default "$bin" run --out "$out/default" --force
+# Scatter at fixed parameters: the default scene with three other thermal-velocity seeds.
+for seed in 1 2 3; do
+    sed "s/^seed = .*/seed = $seed/; s/^name = .*/name = \"seed$seed\"/" "$root/scenes/default.toml" > "$out/seed$seed.toml"
+    timed seed$seed "$bin" run "$out/seed$seed.toml" --out "$out/seed$seed" --force
+done
 timed fig5 "$bin" sweep "$here/fig5.toml" --out "$out/fig5"
 timed thin "$bin" sweep "$here/thin.toml" --out "$out/thin"
 timed resolution "$bin" sweep "$here/resolution.toml" --out "$out/resolution"

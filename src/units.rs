@@ -121,6 +121,14 @@ impl UnitsSpec {
                 return Err(Error::field(field, format!("= {v}: must be > 0")));
             }
         }
+        for (field, v) in [
+            ("units.sigma", self.sigma),
+            ("units.projectile_diameter", self.projectile_diameter),
+        ] {
+            if let Some(v) = v.filter(|v| !(v.is_finite() && *v > 0.0)) {
+                return Err(Error::field(field, format!("= {v}: must be > 0 (mm)")));
+            }
+        }
         let length_mm = match (self.sigma, self.projectile_diameter) {
             (Some(_), Some(_)) => {
                 return Err(Error::field(
@@ -250,5 +258,10 @@ mod tests {
         s.sigma = None;
         let e = s.resolve(&m, None).unwrap_err();
         assert!(e.to_string().contains("projectile_diameter"), "{e}");
+        let e = al(-1.0).resolve(&m, Some(19.0)).unwrap_err();
+        assert!(
+            e.to_string().starts_with("units.projectile_diameter"),
+            "{e}"
+        );
     }
 }

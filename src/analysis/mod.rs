@@ -208,7 +208,8 @@ impl Analysis {
         s
     }
 
-    /// Write `analysis.json`, `fragments.tsv` and the side view `cloud.png` into `dir`.
+    /// Write `analysis.json`, `fragments.tsv` and the side views `cloud.png` (coloured by
+    /// fragment size) and `cloud_speed.png` (by speed) into `dir`.
     pub fn write(&self, dir: &Path, snap: &Snapshot) -> Result<(), Error> {
         let p = dir.join("analysis.json");
         let json = serde_json::to_string_pretty(self).expect("analysis serialises");
@@ -224,8 +225,18 @@ impl Analysis {
             }
         }
         std::fs::write(&p, t).map_err(|e| Error::io(&p, e))?;
-        let p = dir.join("cloud.png");
-        picture::side_view(&p, self, snap)
+        picture::side_view(
+            &dir.join("cloud.png"),
+            self,
+            snap,
+            picture::Colour::FragmentSize,
+        )?;
+        picture::side_view(
+            &dir.join("cloud_speed.png"),
+            self,
+            snap,
+            picture::Colour::Speed,
+        )
     }
 }
 

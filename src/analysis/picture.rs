@@ -30,8 +30,15 @@ pub fn ramp(t: f64) -> [u8; 3] {
     [c(0), c(1), c(2)]
 }
 
+/// What a side view's colour shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Colour {
+    FragmentSize,
+    Speed,
+}
+
 /// Write the side view of `snap` to `path`.
-pub fn side_view(path: &Path, a: &Analysis, snap: &Snapshot) -> Result<(), Error> {
+pub fn side_view(path: &Path, a: &Analysis, snap: &Snapshot, colour: Colour) -> Result<(), Error> {
     let axis = Vector3::from(a.impact.normal);
     // Horizontal unit vector: x projected off the axis (y when the axis is along x).
     let e1 = {
@@ -83,8 +90,10 @@ pub fn side_view(path: &Path, a: &Analysis, snap: &Snapshot) -> Result<(), Error
     let r = (0.5 * 1.122 * scale).max(1.0);
     let ri = r.ceil() as i64;
     for i in order {
-        let n = sizes[a.label[i] as usize] as f64;
-        let c = ramp(n.ln() / biggest.ln());
+        let c = match colour {
+            Colour::FragmentSize => ramp((sizes[a.label[i] as usize] as f64).ln() / biggest.ln()),
+            Colour::Speed => ramp(snap.vel[i].norm() / (1.2 * a.impact.v0)),
+        };
         let (cx, cy) = ((h[i] - h0) * scale, (v[i] - v0) * scale);
         for dy in -ri..=ri {
             for dx in -ri..=ri {

@@ -206,6 +206,19 @@ for r in thin:
       f"projectile, {int(r['projectile_fragments'])} fragments, v_a/v0 = {r['v_a_over_v0']:.3f} "
       f"({int(r['particles'])} particles, {r['wall_seconds']:.1f} s) — {verdict(ok)}.")
 
+w("\n## Fragment size distribution\n")
+w("![cumulative fragment size distribution](fragments.png)\n")
+w("Slope of log N(≥L) against log L for the cloud's fragments of ≥ 3 particles "
+  "(NASA SBM: −1.71), 6.7 km/s, D = 17:\n")
+w("| t/D | " + " | ".join(f"r_cut {c:g}" for c in cuts) + " |")
+w("|---" * (1 + len(cuts)) + "|")
+for k, r0 in enumerate(by_cut[cuts[0]]):
+    w(f"| {r0['t_over_d']:.3f} | " + " | ".join(
+        f"{by_cut[c][k]['cloud_slope']:.2f} ({int(by_cut[c][k]['cloud_fragments'])} fragments)"
+        for c in cuts) + " |")
+w("\nFragments span sizes of less than a decade (3 particles to a few hundred), so these "
+  "slopes are rough.\n")
+
 w("\n## 4. Cloud centre-of-mass speed against the momentum plug v0/(1 + 1.5 t/D)\n")
 w("The plug estimate shares the projectile's momentum with the plate disc of diameter D it "
   "punches out. The table in §1 lists v_cm/v0 beside it; relative differences:\n")

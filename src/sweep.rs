@@ -264,9 +264,8 @@ pub fn point_scene(base: &Scene, p: &Point, name: &str) -> Result<Scene, Error> 
     let steps = (base.steps() as f64 * stretch).round() as u64;
     s.run.steps = Some(steps.max(1));
     s.run.end_time = None;
-    if s.run.dump_every > 0 {
-        s.run.dump_every = 0;
-    }
+    // Points keep their final state for analysis; trajectory dumps would only fill disk.
+    s.run.dump_every = 0;
     s.validate()?;
     Ok(s)
 }

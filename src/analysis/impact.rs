@@ -5,7 +5,8 @@
 //!   impact axis `n̂ = v0/|v0|` (scenes fly along −z);
 //! - target plate: the body at rest that lies ahead of the projectile along the axis and
 //!   closest to it (the bumper, for a Whipple shield);
-//! - D: projectile diameter `diameter·r_eq` (σ) for a sphere or cylinder;
+//! - D: projectile diameter `diameter·r_eq` (σ) for a sphere or cylinder; for other
+//!   shapes the edge of the cube of equal site count, `N^(1/3)·r_eq`;
 //! - t: plate thickness `layers·r_eq` (σ) for a disc or slab, `nz·r_eq` for a block, so
 //!   `t/D = layers/diameter`.
 

@@ -15,7 +15,7 @@
 //! is conserved to the integrator's O(dt²).
 //!
 //! Units are reduced (σ, ε, m, τ = σ·sqrt(m/ε)). Data flows one way:
-//! scene → build → state → step (repeat) → ledger → output.
+//! scene → build → state → step (repeat) → ledger / analysis → output.
 
 pub mod analysis;
 pub mod build;

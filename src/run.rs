@@ -73,6 +73,12 @@ pub struct Summary {
     pub output_seconds: f64,
     pub wall_seconds: f64,
     pub atom_steps_per_second: f64,
+    /// The reduced↔physical mapping, when the scene has `[units]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub units: Option<crate::units::Units>,
+    /// Fragments and debris cloud at the last step, for impact scenes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub analysis: Option<crate::analysis::Analysis>,
 }
 
 /// Run `scene` to its end, writing into `out`. Every input problem is reported before
@@ -376,7 +382,9 @@ impl Job<'_> {
             }
             if stop {
                 bar.finish_and_clear();
-                let summary = self.summary(&engine, &p, started, false);
+                let summary = self
+                    .summary(&engine, &p, started, None)
+                    .map_err(|e| written(e, &p, step))?;
                 self.write_summary(&summary)
                     .map_err(|e| written(e, &p, step))?;
                 if signalled {
@@ -395,7 +403,12 @@ impl Job<'_> {
         if let Some(d) = files.dump.as_mut() {
             d.sync().map_err(|e| written(e, &p, step))?;
         }
-        let summary = self.summary(&engine, &p, started, true);
+        let analysis = self
+            .analyze(&engine, step)
+            .map_err(|e| written(e, &p, step))?;
+        let summary = self
+            .summary(&engine, &p, started, analysis)
+            .map_err(|e| written(e, &p, step))?;
         self.write_summary(&summary)
             .map_err(|e| written(e, &p, step))?;
         let ckdir = checkpoint::folder(&self.staging);
@@ -441,9 +454,37 @@ impl Job<'_> {
         Ok(())
     }
 
-    fn summary(&self, engine: &Engine, p: &Progress, started: Instant, complete: bool) -> Summary {
+    /// The final state's files and, for impact scenes, the fragment and debris analysis.
+    fn analyze(
+        &self,
+        engine: &Engine,
+        step: u64,
+    ) -> Result<Option<crate::analysis::Analysis>, Error> {
+        let dir = &self.staging;
+        crate::analysis::write_final(dir, &engine.sys, step)?;
+        match crate::analysis::Impact::of(self.scene) {
+            Ok(_) => {
+                let snap = crate::analysis::snapshot_of(&engine.sys, step);
+                let a =
+                    crate::analysis::analyze(self.scene, &snap, step as f64 * self.scene.run.dt)?;
+                a.write(dir, &snap)?;
+                Ok(Some(a))
+            }
+            Err(_) => Ok(None),
+        }
+    }
+
+    /// The summary now: complete when the run has reached its last step.
+    fn summary(
+        &self,
+        engine: &Engine,
+        p: &Progress,
+        started: Instant,
+        analysis: Option<crate::analysis::Analysis>,
+    ) -> Result<Summary, Error> {
         let wall = p.wall_before + started.elapsed().as_secs_f64();
-        Summary {
+        let complete = engine.step == self.scene.steps();
+        Ok(Summary {
             scene: self.scene.name.clone(),
             complete,
             particles: engine.sys.len(),
@@ -462,7 +503,9 @@ impl Job<'_> {
             output_seconds: p.output_seconds,
             wall_seconds: wall,
             atom_steps_per_second: engine.sys.len() as f64 * engine.step as f64 / wall.max(1e-9),
-        }
+            units: self.scene.units()?,
+            analysis,
+        })
     }
 
     fn write_summary(&self, summary: &Summary) -> Result<(), Error> {

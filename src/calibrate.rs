@@ -317,7 +317,7 @@ fn write_table(path: &Path, spec: &CalibrationSpec, e: &[Evaluation]) -> Result<
         t += &row.join(",");
         t.push('\n');
     }
-    std::fs::write(path, t).map_err(|e| Error::io(path, e))
+    crate::io::atomic::write(path, t.as_bytes())
 }
 
 #[cfg(test)]

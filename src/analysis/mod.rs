@@ -213,7 +213,7 @@ impl Analysis {
     pub fn write(&self, dir: &Path, snap: &Snapshot) -> Result<(), Error> {
         let p = dir.join("analysis.json");
         let json = serde_json::to_string_pretty(self).expect("analysis serialises");
-        std::fs::write(&p, json + "\n").map_err(|e| Error::io(&p, e))?;
+        crate::io::atomic::write(&p, (json + "\n").as_bytes())?;
         let p = dir.join("fragments.tsv");
         let mut t = String::from("# set\tL_sigma\tN_ge_L\n");
         for (set, st) in [
@@ -224,7 +224,7 @@ impl Analysis {
                 t += &format!("{set}\t{l}\t{n}\n");
             }
         }
-        std::fs::write(&p, t).map_err(|e| Error::io(&p, e))?;
+        crate::io::atomic::write(&p, t.as_bytes())?;
         picture::side_view(
             &dir.join("cloud.png"),
             self,
@@ -242,17 +242,15 @@ impl Analysis {
 
 /// Write the final state of a run: `final.lammpstrj` and `bonds.tsv` (1-based ids).
 pub fn write_final(dir: &Path, sys: &crate::system::System, step: u64) -> Result<(), Error> {
-    let p = dir.join("final.lammpstrj");
-    let mut w = std::io::BufWriter::new(std::fs::File::create(&p).map_err(|e| Error::io(&p, e))?);
-    dump::write_frame(&mut w, step, sys).map_err(|e| Error::io(&p, e))?;
-    w.flush().map_err(|e| Error::io(&p, e))?;
-    let p = dir.join("bonds.tsv");
-    let mut w = std::io::BufWriter::new(std::fs::File::create(&p).map_err(|e| Error::io(&p, e))?);
-    writeln!(w, "# intact bonds at step {step}: id_i id_j").map_err(|e| Error::io(&p, e))?;
+    let mut w = Vec::new();
+    dump::write_frame(&mut w, step, sys).expect("writing to memory");
+    crate::io::atomic::write(&dir.join("final.lammpstrj"), &w)?;
+    let mut w = Vec::new();
+    writeln!(w, "# intact bonds at step {step}: id_i id_j").expect("writing to memory");
     for b in &sys.bonds {
-        writeln!(w, "{} {}", b.i + 1, b.j + 1).map_err(|e| Error::io(&p, e))?;
+        writeln!(w, "{} {}", b.i + 1, b.j + 1).expect("writing to memory");
     }
-    w.flush().map_err(|e| Error::io(&p, e))
+    crate::io::atomic::write(&dir.join("bonds.tsv"), &w)
 }
 
 /// The snapshot of a snapshot's system (the engine's state).

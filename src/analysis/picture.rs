@@ -108,13 +108,16 @@ pub fn side_view(path: &Path, a: &Analysis, snap: &Snapshot, colour: Colour) -> 
 
 /// Write an RGB image.
 pub fn write_png(path: &Path, w: usize, h: usize, rgb: &[u8]) -> Result<(), Error> {
-    let f = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(f), w as u32, h as u32);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
+    let mut bytes = Vec::new();
     let err = |e: png::EncodingError| Error::Run(format!("{}: {e}", path.display()));
-    let mut wr = enc.write_header().map_err(err)?;
-    wr.write_image_data(rgb).map_err(err)
+    {
+        let mut enc = png::Encoder::new(&mut bytes, w as u32, h as u32);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut wr = enc.write_header().map_err(err)?;
+        wr.write_image_data(rgb).map_err(err)?;
+    }
+    crate::io::atomic::write(path, &bytes)
 }
 
 #[cfg(test)]

@@ -41,9 +41,28 @@ pub fn reference(scene: &Scene, out: &Path) -> Summary {
     run(scene, out, &RunOptions::default()).unwrap()
 }
 
-/// Assert two finished run folders hold byte-identical thermo tables and dumps.
+/// Assert two finished run folders hold byte-identical thermo tables, dumps, final
+/// states and (for impact scenes) analyses.
 pub fn assert_same_output(a: &Path, b: &Path) {
-    for f in ["thermo.tsv", "dump.lammpstrj"] {
+    for f in ["fragments.tsv", "analysis.json", "cloud.png"] {
+        assert_eq!(
+            a.join(f).exists(),
+            b.join(f).exists(),
+            "{f} in one folder only"
+        );
+        if a.join(f).exists() {
+            assert!(
+                fs::read(a.join(f)).unwrap() == fs::read(b.join(f)).unwrap(),
+                "{f} differs"
+            );
+        }
+    }
+    for f in [
+        "thermo.tsv",
+        "dump.lammpstrj",
+        "final.lammpstrj",
+        "bonds.tsv",
+    ] {
         let (x, y) = (fs::read(a.join(f)), fs::read(b.join(f)));
         let (x, y) = (x.unwrap(), y.unwrap());
         assert!(!x.is_empty(), "{f} is empty");

@@ -18,6 +18,7 @@
 //! scene → build → state → step (repeat) → ledger → output.
 
 pub mod build;
+pub mod compare;
 pub mod error;
 pub mod forces;
 pub mod integrate;

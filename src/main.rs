@@ -6,7 +6,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+use hvi_dem::compare;
 use hvi_dem::error::Error;
+use hvi_dem::io::lammps;
 use hvi_dem::run::{run, RunOptions};
 use hvi_dem::scene::{Scene, DEFAULT_SCENE};
 use hvi_dem::stability::{fastest_relative_speed, stability};
@@ -48,6 +50,36 @@ enum Command {
     Check {
         /// Scene file (TOML).
         scene: PathBuf,
+    },
+    /// Write the LAMMPS deck of a scene: in.lammps and data.lammps.
+    Deck {
+        /// Scene file (TOML).
+        scene: PathBuf,
+        /// Folder to write into (created if needed; the two files are replaced).
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Compare two runs' dumps frame by frame by particle id (runs: dump files or folders
+    /// holding dump.lammpstrj).
+    Compare {
+        run_a: PathBuf,
+        run_b: PathBuf,
+        /// A second run of B's code: B–ENVELOPE is the divergence A–B is held to.
+        #[arg(long)]
+        envelope: Option<PathBuf>,
+        /// Bound = FACTOR × max(running max of the envelope, floor).
+        #[arg(long, default_value_t = 10.0)]
+        factor: f64,
+        /// Floor of the bounds, for envelopes that are exactly zero (σ for |Δx|, σ/τ for
+        /// |Δv|).
+        #[arg(long, default_value_t = 1e-13)]
+        floor: f64,
+        /// Time step (τ) for the time axis [default: from the run folders].
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Write the table (compare.tsv) and the plot (compare.png) into this folder.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -139,7 +171,121 @@ fn dispatch(command: Command) -> Result<(), Error> {
             );
             Ok(())
         }
+        Command::Deck { scene, out } => deck(&scene, &out),
+        Command::Compare {
+            run_a,
+            run_b,
+            envelope,
+            factor,
+            floor,
+            dt,
+            out,
+        } => compare_runs(
+            &run_a,
+            &run_b,
+            envelope.as_deref(),
+            compare::Bound {
+                factor,
+                floor_x: floor,
+                floor_v: floor,
+            },
+            dt,
+            out.as_deref(),
+        ),
     }
+}
+
+fn deck(scene_path: &Path, out: &Path) -> Result<(), Error> {
+    let scene = Scene::load(scene_path)?;
+    let sys = scene.build()?;
+    let deck = lammps::deck(&scene, &sys, lammps::DeckOptions::default())?;
+    lammps::write_deck(out, &deck)?;
+    println!(
+        "deck of scene {}: {} atoms, {} bonds, {} steps; in {}",
+        scene.name,
+        sys.len(),
+        sys.bonds.len(),
+        scene.steps(),
+        out.display()
+    );
+    println!(
+        "run it: cd {} && lmp -in in.lammps   (or mpirun -np N lmp -in in.lammps)",
+        out.display()
+    );
+    Ok(())
+}
+
+fn compare_runs(
+    a: &Path,
+    b: &Path,
+    envelope: Option<&Path>,
+    bound: compare::Bound,
+    dt: Option<f64>,
+    out: Option<&Path>,
+) -> Result<(), Error> {
+    let (ra, rb) = (compare::load_run(a)?, compare::load_run(b)?);
+    let dt = dt.or(ra.dt).or(rb.dt);
+    let err = compare::compare(&ra, &rb)?;
+    let env = match envelope {
+        Some(c) => Some(compare::compare(&rb, &compare::load_run(c)?)?),
+        None => None,
+    };
+    let table = compare::table(&err, env.as_deref().map(|e| (e, &bound)), dt);
+    print!("{table}");
+    let last = err.last().expect("compare returns at least one point");
+    let worst = err
+        .iter()
+        .fold((0.0f64, 0.0f64), |m, p| (m.0.max(p.dx), m.1.max(p.dv)));
+    println!(
+        "{} common frames to step {}: max |Δx| = {:.3e} σ, max |Δv| = {:.3e} σ/τ",
+        err.len(),
+        last.step,
+        worst.0,
+        worst.1
+    );
+    if let Some(env) = &env {
+        match compare::first_exit(&err, env, &bound) {
+            Some((p, what)) => println!(
+                "leaves the envelope at step {}{}: {what} (|Δx| {:.3e}, |Δv| {:.3e}; bound = {} × max(envelope, floor))",
+                p.step,
+                dt.map_or(String::new(), |dt| format!(" (t = {} τ)", p.step as f64 * dt)),
+                p.dx,
+                p.dv,
+                bound.factor
+            ),
+            None => println!(
+                "within the envelope at every common frame (bound = {} × max(envelope, floor))",
+                bound.factor
+            ),
+        }
+    }
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let p = dir.join("compare.tsv");
+        std::fs::write(&p, &table).map_err(|e| Error::io(&p, e))?;
+        let series = |f: fn(&compare::Point) -> f64, pts: &[compare::Point]| -> Vec<(u64, f64)> {
+            pts.iter().map(|p| (p.step, f(p))).collect()
+        };
+        let mut lines = vec![
+            (series(|p| p.dx, &err), [200, 30, 30]),
+            (series(|p| p.dv, &err), [240, 150, 30]),
+        ];
+        if let Some(env) = &env {
+            lines.push((series(|p| p.dx, env), [30, 60, 200]));
+            lines.push((series(|p| p.dv, env), [60, 180, 220]));
+        }
+        let refs: Vec<(&[(u64, f64)], [u8; 3])> =
+            lines.iter().map(|(s, c)| (s.as_slice(), *c)).collect();
+        let png = dir.join("compare.png");
+        let (d0, d1) = compare::plot_png(&png, &refs)?;
+        println!(
+            "wrote {} and {}: log y from 1e{d0} to 1e{d1} (grey line per decade), x = step 0..{}; red |Δx| A–B, orange |Δv| A–B, blue |Δx| B–envelope, cyan |Δv| B–envelope",
+            p.display(),
+            png.display(),
+            last.step
+        );
+    }
+    Ok(())
 }
 
 fn verdict(dt: f64, st: &hvi_dem::stability::Stability) -> &'static str {

@@ -107,9 +107,15 @@ pub struct Body {
 }
 
 impl Scene {
-    /// Parse and validate a scene from TOML text; `origin` names it in errors.
+    /// Parse and validate a scene from TOML text; `origin` names it in errors. Files the
+    /// scene names are resolved relative to the working directory.
     pub fn from_toml(text: &str, origin: &str) -> Result<Scene, Error> {
-        let scene: Scene = toml::from_str(text).map_err(|e| {
+        Scene::from_toml_in(text, origin, Path::new("."))
+    }
+
+    /// As [`Scene::from_toml`], with the files the scene names resolved relative to `base`.
+    pub fn from_toml_in(text: &str, origin: &str, base: &Path) -> Result<Scene, Error> {
+        let mut scene: Scene = toml::from_str(text).map_err(|e| {
             let line = e
                 .span()
                 .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
@@ -119,6 +125,8 @@ impl Scene {
                 None => Error::Input(format!("{origin}: {msg}")),
             }
         })?;
+        crate::io::lammps::load_data_bodies(&mut scene, base)
+            .map_err(|e| Error::Input(format!("{origin}: {e}")))?;
         scene
             .validate()
             .map_err(|e| Error::Input(format!("{origin}: {e}")))?;
@@ -141,7 +149,7 @@ impl Scene {
                 e.utf8_error().valid_up_to()
             ))
         })?;
-        Scene::from_toml(&text, &shown)
+        Scene::from_toml_in(&text, &shown, path.parent().unwrap_or(Path::new(".")))
     }
 
     /// The embedded default scene.
@@ -429,6 +437,7 @@ fn validate_shape(at: &str, shape: &Shape) -> Result<(), Error> {
             }
             Ok(())
         }
+        Shape::LammpsData { .. } => Ok(()),
     }
 }
 

@@ -28,6 +28,16 @@ pub enum Shape {
         #[serde(default, skip_serializing_if = "Vec::is_empty")]
         bonds: Vec<[u32; 2]>,
     },
+    /// Particles, velocities and bonds of a LAMMPS data file (`atom_style bond` with
+    /// `Velocities` and `Bonds` sections, see [`crate::io::lammps::read_data`]), positions
+    /// relative to the body's centre. `file` is relative to the scene file; `loaded` is
+    /// filled when the scene is read.
+    #[serde(rename = "lammps_data")]
+    LammpsData {
+        file: std::path::PathBuf,
+        #[serde(skip)]
+        loaded: Option<Sites>,
+    },
 }
 
 /// The particles of one body, relative to its centre, with its bonds (0-based local
@@ -55,6 +65,9 @@ impl Shape {
                 PI / 4.0 * (diameter + 1.0).powi(2) * *length as f64
             }
             Shape::Points { positions, .. } => positions.len() as f64,
+            Shape::LammpsData { loaded, .. } => {
+                loaded.as_ref().map_or(0.0, |s| s.offsets.len() as f64)
+            }
         }
     }
 
@@ -89,6 +102,7 @@ impl Shape {
                 bonds: bonds.clone(),
                 velocities: velocities.clone(),
             },
+            Shape::LammpsData { loaded, .. } => loaded.clone().unwrap_or_default(),
         }
     }
 }

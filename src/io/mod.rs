@@ -1,6 +1,7 @@
 //! Files in and out: LAMMPS-style dumps, the thermo table, the run summary.
 
 pub mod dump;
+pub mod lammps;
 pub mod thermo;
 
 /// A float as the shortest text that reads back to the same `f64`: plain decimals for

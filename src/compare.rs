@@ -1,0 +1,355 @@
+//! Comparing two runs frame by frame: the largest position and velocity difference at
+//! every common dump step, matched by particle id, against an envelope — the divergence
+//! of the reference code against itself (e.g. LAMMPS on 1 vs 2 MPI ranks).
+//!
+//! A run is a LAMMPS-style text dump (`id x y z vx vy vz` columns, see
+//! [`crate::io::dump`]) or a folder holding `dump.lammpstrj` (an hvi-dem run folder or a
+//! LAMMPS run folder). The time step, for the time axis, comes from the folder's
+//! `scene.toml` (`run.dt`) or `in.lammps` (`timestep`), or is given.
+
+use std::io::BufReader;
+use std::path::{Path, PathBuf};
+
+use crate::error::Error;
+use crate::io::dump::{read_frames, Frame};
+
+/// One run's frames, its time step when known, and where it came from.
+#[derive(Debug, Clone)]
+pub struct Run {
+    pub origin: String,
+    pub frames: Vec<Frame>,
+    /// Time step (τ), when the run folder says it.
+    pub dt: Option<f64>,
+}
+
+/// The difference of two runs at one dump step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    pub step: u64,
+    /// `max_i |x_i^A − x_i^B|` (Euclidean per particle, σ).
+    pub dx: f64,
+    /// `max_i |v_i^A − v_i^B|` (σ/τ).
+    pub dv: f64,
+    /// Ids of the particles where those maxima occur.
+    pub worst_x: u64,
+    pub worst_v: u64,
+}
+
+/// Read a run: a dump file, or a folder holding `dump.lammpstrj`.
+pub fn load_run(path: &Path) -> Result<Run, Error> {
+    let (dump, dir): (PathBuf, Option<&Path>) = if path.is_dir() {
+        (path.join("dump.lammpstrj"), Some(path))
+    } else {
+        (path.to_path_buf(), path.parent())
+    };
+    let shown = dump.display().to_string();
+    let f = std::fs::File::open(&dump).map_err(|e| {
+        Error::Input(format!(
+            "{shown}: cannot read the dump: {e}; give a dump file or a run folder holding dump.lammpstrj"
+        ))
+    })?;
+    let frames = read_frames(BufReader::new(f), &shown).map_err(Error::Input)?;
+    let dt = dir.and_then(folder_dt);
+    Ok(Run {
+        origin: shown,
+        frames,
+        dt,
+    })
+}
+
+/// The time step a run folder states: `run.dt` of `scene.toml`, else `timestep` of
+/// `in.lammps`.
+fn folder_dt(dir: &Path) -> Option<f64> {
+    if let Ok(text) = std::fs::read_to_string(dir.join("scene.toml")) {
+        if let Some(dt) = toml::from_str::<toml::Value>(&text)
+            .ok()
+            .and_then(|v| v.get("run")?.get("dt")?.as_float())
+        {
+            return Some(dt);
+        }
+    }
+    let text = std::fs::read_to_string(dir.join("in.lammps")).ok()?;
+    text.lines().find_map(|l| {
+        let w: Vec<&str> = l.split_whitespace().collect();
+        (w.len() == 2 && w[0] == "timestep")
+            .then(|| w[1].parse().ok())
+            .flatten()
+    })
+}
+
+/// Compare `a` with `b` at every step both dumped. Frames must hold the same particle
+/// ids; at least one step must be common.
+pub fn compare(a: &Run, b: &Run) -> Result<Vec<Point>, Error> {
+    let mut points = Vec::new();
+    let mut fb = b.frames.iter().peekable();
+    for fa in &a.frames {
+        while fb.next_if(|f| f.step < fa.step).is_some() {}
+        let Some(fbm) = fb.peek().filter(|f| f.step == fa.step) else {
+            continue;
+        };
+        points.push(frame_difference(fa, fbm, &a.origin, &b.origin)?);
+    }
+    if points.is_empty() {
+        return Err(Error::Input(format!(
+            "{} and {}: no dump step in common; dump both runs on the same schedule",
+            a.origin, b.origin
+        )));
+    }
+    Ok(points)
+}
+
+fn frame_difference(a: &Frame, b: &Frame, oa: &str, ob: &str) -> Result<Point, Error> {
+    if a.ids != b.ids {
+        let first = a
+            .ids
+            .iter()
+            .zip(&b.ids)
+            .position(|(x, y)| x != y)
+            .unwrap_or(a.ids.len().min(b.ids.len()));
+        return Err(Error::Input(format!(
+            "step {}: {oa} has {} atoms, {ob} has {}, differing from the {}-th id on; compare runs of the same scene",
+            a.step,
+            a.ids.len(),
+            b.ids.len(),
+            first + 1
+        )));
+    }
+    let dist = |p: &[f64; 3], q: &[f64; 3]| {
+        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+    };
+    let mut pt = Point {
+        step: a.step,
+        dx: 0.0,
+        dv: 0.0,
+        worst_x: a.ids.first().copied().unwrap_or(0),
+        worst_v: a.ids.first().copied().unwrap_or(0),
+    };
+    for i in 0..a.ids.len() {
+        let (dx, dv) = (dist(&a.pos[i], &b.pos[i]), dist(&a.vel[i], &b.vel[i]));
+        // `!(x <= y)` so that a NaN counts as the largest difference.
+        if !(dx <= pt.dx) {
+            pt.dx = dx;
+            pt.worst_x = a.ids[i];
+        }
+        if !(dv <= pt.dv) {
+            pt.dv = dv;
+            pt.worst_v = a.ids[i];
+        }
+    }
+    Ok(pt)
+}
+
+/// The bound an error is held to: `factor · max(running max of the envelope, floor)`, per
+/// quantity. The running maximum because divergence between two runs of one code
+/// fluctuates from frame to frame while its trend grows; the floor because two runs of
+/// the reference may agree bit for bit (tiny scenes), when only round-off of the
+/// coordinates themselves is left.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bound {
+    pub factor: f64,
+    /// Floors for |Δx| (σ) and |Δv| (σ/τ).
+    pub floor_x: f64,
+    pub floor_v: f64,
+}
+
+/// The bound at every point of `envelope`: `(step, bound on |Δx|, bound on |Δv|)`.
+pub fn bounds(envelope: &[Point], bound: &Bound) -> Vec<(u64, f64, f64)> {
+    let (mut mx, mut mv) = (0.0f64, 0.0f64);
+    envelope
+        .iter()
+        .map(|p| {
+            mx = mx.max(p.dx);
+            mv = mv.max(p.dv);
+            (
+                p.step,
+                bound.factor * mx.max(bound.floor_x),
+                bound.factor * mv.max(bound.floor_v),
+            )
+        })
+        .collect()
+}
+
+/// The first point of `err` above the bound derived from `envelope` (steps without an
+/// envelope point are not judged), and which quantity left it.
+pub fn first_exit(
+    err: &[Point],
+    envelope: &[Point],
+    bound: &Bound,
+) -> Option<(Point, &'static str)> {
+    let b = bounds(envelope, bound);
+    err.iter().find_map(|p| {
+        let (_, bx, bv) = *b.iter().find(|(s, _, _)| *s == p.step)?;
+        if !(p.dx <= bx) {
+            Some((*p, "position"))
+        } else if !(p.dv <= bv) {
+            Some((*p, "velocity"))
+        } else {
+            None
+        }
+    })
+}
+
+/// The divergence horizon: the first step at which `points` reach `threshold` in
+/// position, when they do.
+pub fn horizon(points: &[Point], threshold: f64) -> Option<u64> {
+    points.iter().find(|p| !(p.dx < threshold)).map(|p| p.step)
+}
+
+/// The comparison as a tab-separated table: step, time (when `dt` is known), |Δx|, |Δv|,
+/// the worst particles, and the envelope and bound columns when given.
+pub fn table(err: &[Point], envelope: Option<(&[Point], &Bound)>, dt: Option<f64>) -> String {
+    let mut s = String::from("step\ttime\tdx\tdv\tworst_x_id\tworst_v_id");
+    if envelope.is_some() {
+        s.push_str("\tenv_dx\tenv_dv\tbound_dx\tbound_dv");
+    }
+    s.push('\n');
+    let env = envelope.map(|(e, b)| (e, bounds(e, b)));
+    for p in err {
+        let t = dt.map_or("-".to_string(), |dt| format!("{}", p.step as f64 * dt));
+        s.push_str(&format!(
+            "{}\t{t}\t{:.3e}\t{:.3e}\t{}\t{}",
+            p.step, p.dx, p.dv, p.worst_x, p.worst_v
+        ));
+        if let Some((e, b)) = &env {
+            match e.iter().zip(b).find(|(q, _)| q.step == p.step) {
+                Some((q, (_, bx, bv))) => {
+                    s.push_str(&format!("\t{:.3e}\t{:.3e}\t{bx:.3e}\t{bv:.3e}", q.dx, q.dv))
+                }
+                None => s.push_str("\t-\t-\t-\t-"),
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Plot series on a log-scale y axis against step as a PNG without text (the caller
+/// describes the axes): white background, light grey lines at every decade, each series a
+/// coloured polyline; zeros are drawn at the bottom edge. Returns the decade range drawn.
+pub fn plot_png(path: &Path, series: &[(&[(u64, f64)], [u8; 3])]) -> Result<(i32, i32), Error> {
+    let (w, h) = (800usize, 500usize);
+    let positive = series
+        .iter()
+        .flat_map(|(s, _)| s.iter().map(|p| p.1))
+        .filter(|v| *v > 0.0 && v.is_finite());
+    let (lo, hi) = positive.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let (d0, d1) = if lo.is_finite() {
+        let d0 = lo.log10().floor() as i32;
+        (d0, (hi.log10().ceil() as i32).max(d0 + 1))
+    } else {
+        (-17, -16)
+    };
+    let smax = series
+        .iter()
+        .flat_map(|(s, _)| s.iter().map(|p| p.0))
+        .max()
+        .unwrap_or(1)
+        .max(1) as f64;
+    let mut img = vec![255u8; w * h * 3];
+    let put = |x: i64, y: i64, c: [u8; 3], img: &mut Vec<u8>| {
+        if (0..w as i64).contains(&x) && (0..h as i64).contains(&y) {
+            let k = (y as usize * w + x as usize) * 3;
+            img[k..k + 3].copy_from_slice(&c);
+        }
+    };
+    let to_y = |v: f64| -> f64 {
+        let l = if v > 0.0 && v.is_finite() {
+            v.log10()
+        } else {
+            d0 as f64
+        };
+        (h - 1) as f64 * (1.0 - (l - d0 as f64) / (d1 - d0) as f64)
+    };
+    for d in d0..=d1 {
+        let y = to_y(10f64.powi(d)).round() as i64;
+        for x in 0..w as i64 {
+            put(x, y, [210, 210, 210], &mut img);
+        }
+    }
+    for (s, c) in series {
+        let pts: Vec<(f64, f64)> = s
+            .iter()
+            .map(|p| ((w - 1) as f64 * p.0 as f64 / smax, to_y(p.1)))
+            .collect();
+        for seg in pts.windows(2) {
+            let ((x0, y0), (x1, y1)) = (seg[0], seg[1]);
+            let n = ((x1 - x0).abs().max((y1 - y0).abs()).ceil() as usize).max(1);
+            for k in 0..=n {
+                let t = k as f64 / n as f64;
+                let (x, y) = (x0 + t * (x1 - x0), y0 + t * (y1 - y0));
+                for (ox, oy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                    put(x as i64 + ox, y as i64 + oy, *c, &mut img);
+                }
+            }
+        }
+        if pts.len() == 1 {
+            put(pts[0].0 as i64, pts[0].1 as i64, *c, &mut img);
+        }
+    }
+    let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w as u32, h as u32);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let io = |e: png::EncodingError| Error::Run(format!("{}: {e}", path.display()));
+    let mut writer = enc.write_header().map_err(io)?;
+    writer.write_image_data(&img).map_err(io)?;
+    writer.finish().map_err(io)?;
+    Ok((d0, d1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame(step: u64, x: f64) -> Frame {
+        Frame {
+            step,
+            ids: vec![1, 2],
+            types: vec![1, 1],
+            pos: vec![[0.0; 3], [x, 0.0, 0.0]],
+            vel: vec![[0.0; 3], [0.0, 2.0 * x, 0.0]],
+        }
+    }
+
+    fn run(frames: Vec<Frame>) -> Run {
+        Run {
+            origin: "r".into(),
+            frames,
+            dt: None,
+        }
+    }
+
+    #[test]
+    fn differences_by_id_at_common_steps() {
+        let a = run(vec![frame(0, 1.0), frame(10, 1.0), frame(20, 1.0)]);
+        let b = run(vec![frame(10, 1.5), frame(20, 4.0)]);
+        let p = compare(&a, &b).unwrap();
+        assert_eq!(p.len(), 2);
+        assert_eq!(
+            (p[0].step, p[0].dx, p[0].dv, p[0].worst_x),
+            (10, 0.5, 1.0, 2)
+        );
+        assert_eq!((p[1].dx, p[1].dv), (3.0, 6.0));
+        let env = [p[0], Point { dx: 0.1, ..p[1] }];
+        let b = Bound {
+            factor: 2.0,
+            floor_x: 0.0,
+            floor_v: 0.0,
+        };
+        // bound at step 20 uses the running max 0.5 of the envelope: 1.0 < 3.0
+        let (at, what) = first_exit(&p, &env, &b).unwrap();
+        assert_eq!((at.step, what), (20, "position"));
+        assert_eq!(horizon(&p, 1.0), Some(20));
+    }
+
+    #[test]
+    fn different_particles_are_refused() {
+        let a = run(vec![frame(0, 1.0)]);
+        let mut f = frame(0, 1.0);
+        f.ids = vec![1, 3];
+        assert!(compare(&a, &run(vec![f])).is_err());
+        assert!(compare(&a, &run(vec![frame(5, 1.0)])).is_err());
+    }
+}

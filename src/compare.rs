@@ -139,31 +139,53 @@ fn frame_difference(a: &Frame, b: &Frame, oa: &str, ob: &str) -> Result<Point, E
     Ok(pt)
 }
 
-/// The bound an error is held to: `factor · max(running max of the envelope, floor)`, per
-/// quantity. The running maximum because divergence between two runs of one code
-/// fluctuates from frame to frame while its trend grows; the floor because two runs of
-/// the reference may agree bit for bit (tiny scenes), when only round-off of the
-/// coordinates themselves is left.
+/// The bound an error is held to, per quantity, at step n:
+/// `max(factor · E(n), n · u · X)` where `E(n)` is the running maximum of the envelope
+/// up to step n, `u = 2⁻⁵³` the unit round-off and `X` the largest coordinate (or speed)
+/// of the reference run. The running maximum because the divergence of two runs of one
+/// code fluctuates from frame to frame while its trend grows; the floor `n·u·X` — one
+/// rounding of the largest value per step, accumulated — because two runs of the
+/// reference may agree bit for bit (tiny scenes), when the envelope is zero.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bound {
     pub factor: f64,
-    /// Floors for |Δx| (σ) and |Δv| (σ/τ).
-    pub floor_x: f64,
-    pub floor_v: f64,
+    /// Largest |coordinate| (σ) and |velocity component| (σ/τ) of the reference run.
+    pub scale_x: f64,
+    pub scale_v: f64,
+}
+
+impl Bound {
+    /// The bound with `factor`, scaled by the largest values in `reference`'s frames.
+    pub fn new(factor: f64, reference: &Run) -> Bound {
+        let largest = |f: fn(&Frame) -> &Vec<[f64; 3]>| {
+            reference
+                .frames
+                .iter()
+                .flat_map(|fr| f(fr).iter().flatten())
+                .fold(0.0f64, |m, v| m.max(v.abs()))
+        };
+        Bound {
+            factor,
+            scale_x: largest(|f| &f.pos),
+            scale_v: largest(|f| &f.vel),
+        }
+    }
 }
 
 /// The bound at every point of `envelope`: `(step, bound on |Δx|, bound on |Δv|)`.
 pub fn bounds(envelope: &[Point], bound: &Bound) -> Vec<(u64, f64, f64)> {
+    let u = f64::EPSILON / 2.0;
     let (mut mx, mut mv) = (0.0f64, 0.0f64);
     envelope
         .iter()
         .map(|p| {
             mx = mx.max(p.dx);
             mv = mv.max(p.dv);
+            let n = p.step as f64;
             (
                 p.step,
-                bound.factor * mx.max(bound.floor_x),
-                bound.factor * mv.max(bound.floor_v),
+                (bound.factor * mx).max(n * u * bound.scale_x),
+                (bound.factor * mv).max(n * u * bound.scale_v),
             )
         })
         .collect()
@@ -335,8 +357,8 @@ mod tests {
         let env = [p[0], Point { dx: 0.1, ..p[1] }];
         let b = Bound {
             factor: 2.0,
-            floor_x: 0.0,
-            floor_v: 0.0,
+            scale_x: 0.0,
+            scale_v: 0.0,
         };
         // bound at step 20 uses the running max 0.5 of the envelope: 1.0 < 3.0
         let (at, what) = first_exit(&p, &env, &b).unwrap();

@@ -67,13 +67,10 @@ enum Command {
         /// A second run of B's code: B–ENVELOPE is the divergence A–B is held to.
         #[arg(long)]
         envelope: Option<PathBuf>,
-        /// Bound = FACTOR × max(running max of the envelope, floor).
+        /// Bound at step n = max(FACTOR × running max of the envelope, n·u·X), u = 2^-53,
+        /// X = B's largest coordinate (speed for |Δv|).
         #[arg(long, default_value_t = 10.0)]
         factor: f64,
-        /// Floor of the bounds, for envelopes that are exactly zero (σ for |Δx|, σ/τ for
-        /// |Δv|).
-        #[arg(long, default_value_t = 1e-13)]
-        floor: f64,
         /// Time step (τ) for the time axis [default: from the run folders].
         #[arg(long)]
         dt: Option<f64>,
@@ -177,18 +174,13 @@ fn dispatch(command: Command) -> Result<(), Error> {
             run_b,
             envelope,
             factor,
-            floor,
             dt,
             out,
         } => compare_runs(
             &run_a,
             &run_b,
             envelope.as_deref(),
-            compare::Bound {
-                factor,
-                floor_x: floor,
-                floor_v: floor,
-            },
+            factor,
             dt,
             out.as_deref(),
         ),
@@ -219,12 +211,13 @@ fn compare_runs(
     a: &Path,
     b: &Path,
     envelope: Option<&Path>,
-    bound: compare::Bound,
+    factor: f64,
     dt: Option<f64>,
     out: Option<&Path>,
 ) -> Result<(), Error> {
     let (ra, rb) = (compare::load_run(a)?, compare::load_run(b)?);
     let dt = dt.or(ra.dt).or(rb.dt);
+    let bound = compare::Bound::new(factor, &rb);
     let err = compare::compare(&ra, &rb)?;
     let env = match envelope {
         Some(c) => Some(compare::compare(&rb, &compare::load_run(c)?)?),
@@ -246,7 +239,7 @@ fn compare_runs(
     if let Some(env) = &env {
         match compare::first_exit(&err, env, &bound) {
             Some((p, what)) => println!(
-                "leaves the envelope at step {}{}: {what} (|Δx| {:.3e}, |Δv| {:.3e}; bound = {} × max(envelope, floor))",
+                "leaves the envelope at step {}{}: {what} (|Δx| {:.3e}, |Δv| {:.3e}; bound = max({} × envelope, n·u·X))",
                 p.step,
                 dt.map_or(String::new(), |dt| format!(" (t = {} τ)", p.step as f64 * dt)),
                 p.dx,
@@ -254,7 +247,7 @@ fn compare_runs(
                 bound.factor
             ),
             None => println!(
-                "within the envelope at every common frame (bound = {} × max(envelope, floor))",
+                "within the envelope at every common frame (bound = max({} × envelope, n·u·X))",
                 bound.factor
             ),
         }

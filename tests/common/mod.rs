@@ -1,0 +1,433 @@
+//! The LAMMPS harness of the cross-check: finding (or installing) `lmp`, running a deck
+//! serially and on 2 MPI ranks, reading its dumps and thermo, and running hvi-dem on the
+//! same scene in-process with the same output schedule.
+
+#![allow(dead_code)]
+
+use std::collections::{BTreeSet, HashMap};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::{Arc, Mutex, OnceLock};
+
+use hvi_dem::compare::Run;
+use hvi_dem::integrate::Engine;
+use hvi_dem::io::dump::Frame;
+use hvi_dem::io::lammps::{deck, write_deck, DeckOptions};
+use hvi_dem::ledger::Ledger;
+use hvi_dem::scene::Scene;
+use hvi_dem::system::System;
+
+/// The command that sets up LAMMPS for the cross-check, for failure messages.
+pub const SETUP: &str = "python3 -m venv target/lammps-venv && target/lammps-venv/bin/pip install lammps mpich   (or point HVI_DEM_LMP at an lmp binary)";
+
+/// Where the canonical scenes live.
+pub fn inputs() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("lammps-inputs")
+}
+
+/// The canonical scene folders, by name.
+pub const SCENES: [&str; 6] = [
+    "headon",
+    "bonded-pair",
+    "bond-break",
+    "chain3",
+    "block6",
+    "impact",
+];
+
+/// How to start LAMMPS: the `lmp` executable, the library path it needs and the MPI
+/// launcher beside it.
+#[derive(Debug, Clone)]
+pub struct Lammps {
+    pub lmp: PathBuf,
+    pub lib: Option<PathBuf>,
+    pub mpiexec: PathBuf,
+}
+
+impl Lammps {
+    fn command(&self, program: &Path) -> Command {
+        let mut c = Command::new(program);
+        if let Some(lib) = &self.lib {
+            let old = std::env::var("LD_LIBRARY_PATH").unwrap_or_default();
+            c.env("LD_LIBRARY_PATH", format!("{}:{old}", lib.display()));
+        }
+        // Start MPI ranks as local processes (mpich's hydra), never through ssh.
+        c.env("HYDRA_LAUNCHER", "fork");
+        c
+    }
+}
+
+/// LAMMPS for the tests: `HVI_DEM_LMP` when set, else a venv under the target folder
+/// with the PyPI packages `lammps` and `mpich`, installed once (a lock folder keeps
+/// concurrent test processes from installing it twice). Panics with the setup command
+/// when neither works: the cross-check never skips.
+pub fn lammps() -> &'static Lammps {
+    static L: OnceLock<Result<Lammps, String>> = OnceLock::new();
+    match L.get_or_init(find_or_install) {
+        Ok(l) => l,
+        Err(e) => panic!("LAMMPS is needed for the cross-check and is not available: {e}\nset it up with: {SETUP}"),
+    }
+}
+
+fn find_or_install() -> Result<Lammps, String> {
+    let l = match std::env::var_os("HVI_DEM_LMP") {
+        Some(p) => {
+            let lmp = PathBuf::from(p);
+            let bin = lmp.parent().map(Path::to_path_buf).unwrap_or_default();
+            let lib = bin.parent().map(|v| v.join("lib")).filter(|l| l.is_dir());
+            let mpiexec = [bin.join("mpiexec"), PathBuf::from("mpiexec")]
+                .into_iter()
+                .find(|m| m.is_file())
+                .unwrap_or_else(|| PathBuf::from("mpiexec"));
+            Lammps { lmp, lib, mpiexec }
+        }
+        None => install()?,
+    };
+    let out = l
+        .command(&l.lmp)
+        .arg("-h")
+        .output()
+        .map_err(|e| format!("cannot start {}: {e}", l.lmp.display()))?;
+    let help = String::from_utf8_lossy(&out.stdout);
+    if !out.status.success() {
+        return Err(format!(
+            "{} -h failed: {}",
+            l.lmp.display(),
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    }
+    for package in ["MOLECULE", "MC", "LEPTON"] {
+        if !help.contains(package) {
+            return Err(format!(
+                "{} lacks the {package} package (needed for atom_style bond, fix bond/break, bond_style lepton)",
+                l.lmp.display()
+            ));
+        }
+    }
+    Ok(l)
+}
+
+fn install() -> Result<Lammps, String> {
+    let target = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .parent()
+        .expect("the test temp folder is inside the target folder")
+        .to_path_buf();
+    let venv = target.join("lammps-venv");
+    let ready = venv.join(".hvi-dem-ready");
+    let lock = target.join("lammps-venv.lock");
+    let l = Lammps {
+        lmp: venv.join("bin/lmp"),
+        lib: Some(venv.join("lib")),
+        mpiexec: venv.join("bin/mpiexec"),
+    };
+    let started = std::time::Instant::now();
+    while !ready.exists() {
+        match std::fs::create_dir(&lock) {
+            Ok(()) => {
+                let r = (|| {
+                    let run = |c: &mut Command| -> Result<(), String> {
+                        let o = c.output().map_err(|e| format!("{c:?}: {e}"))?;
+                        if o.status.success() {
+                            Ok(())
+                        } else {
+                            Err(format!(
+                                "{c:?} failed: {}",
+                                String::from_utf8_lossy(&o.stderr).trim()
+                            ))
+                        }
+                    };
+                    if !venv.join("bin/pip").exists() {
+                        run(Command::new("python3").arg("-m").arg("venv").arg(&venv))?;
+                    }
+                    run(Command::new(venv.join("bin/pip"))
+                        .args(["install", "--quiet", "lammps", "mpich"]))?;
+                    std::fs::write(&ready, "").map_err(|e| e.to_string())
+                })();
+                let _ = std::fs::remove_dir(&lock);
+                r?;
+            }
+            Err(_) => {
+                if started.elapsed().as_secs() > 900 {
+                    return Err(format!(
+                        "waited 15 min for another test process to install LAMMPS; remove {} if no install is running",
+                        lock.display()
+                    ));
+                }
+                std::thread::sleep(std::time::Duration::from_millis(500));
+            }
+        }
+    }
+    Ok(l)
+}
+
+/// One thermo row of a LAMMPS log, by column name.
+pub type ThermoRow = HashMap<String, f64>;
+
+/// A LAMMPS run of a deck: dumps, forces at step 0, intact bonds at each dump step, thermo.
+#[derive(Debug)]
+pub struct LammpsRun {
+    pub run: Run,
+    /// `fx fy fz` of every atom (id order) at step 0.
+    pub forces0: Vec<[f64; 3]>,
+    /// Intact bonds (1-based ids, smaller first) at each dump step.
+    pub bonds: Vec<(u64, BTreeSet<(u64, u64)>)>,
+    pub thermo: Vec<ThermoRow>,
+}
+
+/// Only one LAMMPS process at a time: the machine has two cores and MPI ranks spin.
+static LMP_RUNNING: Mutex<()> = Mutex::new(());
+
+/// Run the deck of `scene` (with force columns and a bond dump) in `dir` on `ranks`
+/// MPI ranks (1: plain serial `lmp`).
+pub fn run_lammps(scene: &Scene, sys: &System, dir: &Path, ranks: u32) -> LammpsRun {
+    let l = lammps();
+    let mut d = deck(
+        scene,
+        sys,
+        DeckOptions {
+            forces: true,
+        },
+    )
+    .expect("the canonical scenes have decks");
+    // The bond list at every dump step, for the broken-bond comparison.
+    let bonded = d.input.contains("bond_style");
+    if bonded {
+        d.input = d.input.replace(
+            "\nrun ",
+            &format!(
+                "\ncompute BL all property/local batom1 batom2\ndump BD all local {} bonds.local c_BL[1] c_BL[2]\nrun ",
+                scene.run.dump_every
+            ),
+        );
+    }
+    let _ = std::fs::remove_dir_all(dir);
+    write_deck(dir, &d).unwrap();
+    let mut cmd = if ranks == 1 {
+        l.command(&l.lmp)
+    } else {
+        let mut c = l.command(&l.mpiexec);
+        c.arg("-np").arg(ranks.to_string()).arg(&l.lmp);
+        c
+    };
+    cmd.args(["-in", "in.lammps", "-log", "log.lammps", "-screen", "none"])
+        .current_dir(dir);
+    let out = {
+        let _one = LMP_RUNNING.lock().unwrap_or_else(|e| e.into_inner());
+        cmd.output()
+    };
+    let out = out.unwrap_or_else(|e| {
+        panic!("cannot run {cmd:?}: {e}\nset LAMMPS up with: {SETUP}")
+    });
+    let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap_or_default();
+    assert!(
+        out.status.success() && !log.contains("ERROR"),
+        "LAMMPS failed in {}: {}\n{}\nset LAMMPS up with: {SETUP}",
+        dir.display(),
+        String::from_utf8_lossy(&out.stderr),
+        log.lines().filter(|l| l.contains("ERROR")).collect::<Vec<_>>().join("\n")
+    );
+    let text = std::fs::read_to_string(dir.join("dump.lammpstrj")).unwrap();
+    let run = Run {
+        origin: dir.join("dump.lammpstrj").display().to_string(),
+        frames: hvi_dem::io::dump::read_frames(text.as_bytes(), "lammps dump").unwrap(),
+        dt: Some(scene.run.dt),
+    };
+    let bonds = if bonded {
+        read_local_bonds(&std::fs::read_to_string(dir.join("bonds.local")).unwrap())
+    } else {
+        run.frames.iter().map(|f| (f.step, BTreeSet::new())).collect()
+    };
+    LammpsRun {
+        forces0: first_frame_forces(&text),
+        bonds,
+        thermo: read_thermo(&log),
+        run,
+    }
+}
+
+/// `fx fy fz` columns of the first frame of a dump, in id order.
+fn first_frame_forces(text: &str) -> Vec<[f64; 3]> {
+    let lines: Vec<&str> = text.lines().collect();
+    let n: usize = lines[3].trim().parse().unwrap();
+    let cols: Vec<&str> = lines[8].split_whitespace().skip(2).collect();
+    let at = |c: &str| cols.iter().position(|x| *x == c).unwrap();
+    let (id, fx) = (at("id"), at("fx"));
+    let mut rows: Vec<(u64, [f64; 3])> = lines[9..9 + n]
+        .iter()
+        .map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            let v = |k: usize| f[k].parse::<f64>().unwrap();
+            (f[id].parse().unwrap(), [v(fx), v(fx + 1), v(fx + 2)])
+        })
+        .collect();
+    rows.sort_by_key(|r| r.0);
+    rows.into_iter().map(|r| r.1).collect()
+}
+
+/// Frames of a `dump local` of `batom1 batom2`: the bond set at each step.
+fn read_local_bonds(text: &str) -> Vec<(u64, BTreeSet<(u64, u64)>)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Vec::new();
+    let mut k = 0;
+    while k < lines.len() {
+        assert_eq!(lines[k], "ITEM: TIMESTEP", "bonds.local line {}", k + 1);
+        let step: u64 = lines[k + 1].trim().parse().unwrap();
+        let n: usize = lines[k + 3].trim().parse().unwrap();
+        let rows = &lines[k + 9..k + 9 + n];
+        let set = rows
+            .iter()
+            .map(|l| {
+                let f: Vec<u64> = l
+                    .split_whitespace()
+                    .map(|x| x.parse().unwrap())
+                    .collect();
+                (f[0].min(f[1]), f[0].max(f[1]))
+            })
+            .collect();
+        out.push((step, set));
+        k += 9 + n;
+    }
+    out
+}
+
+/// The thermo rows of a LAMMPS log, by column name.
+fn read_thermo(log: &str) -> Vec<ThermoRow> {
+    let mut rows = Vec::new();
+    let mut header: Option<Vec<String>> = None;
+    for l in log.lines() {
+        let t = l.trim();
+        if t.starts_with("Step ") {
+            header = Some(t.split_whitespace().map(String::from).collect());
+            continue;
+        }
+        if t.starts_with("Loop time") {
+            header = None;
+        }
+        if let Some(h) = &header {
+            let v: Vec<f64> = t
+                .split_whitespace()
+                .filter_map(|x| x.parse().ok())
+                .collect();
+            if v.len() == h.len() {
+                rows.push(h.iter().cloned().zip(v).collect());
+            }
+        }
+    }
+    rows
+}
+
+/// hvi-dem's own run of a scene, in-process, on the schedule `hvi-dem run` uses.
+#[derive(Debug)]
+pub struct HviRun {
+    pub run: Run,
+    pub forces0: Vec<[f64; 3]>,
+    pub bonds: Vec<(u64, BTreeSet<(u64, u64)>)>,
+    pub thermo: Vec<Ledger>,
+    /// Steps at which bonds broke, with how many.
+    pub breaks: Vec<(u64, usize)>,
+    /// Shortest and longest bond length seen over the run (σ), when the scene has bonds.
+    pub bond_range: (f64, f64),
+}
+
+pub fn run_hvi(scene: &Scene) -> HviRun {
+    let sys = scene.build().unwrap();
+    let r = &scene.run;
+    let steps = scene.steps();
+    let mut e = Engine::new(sys, &scene.material, scene.breaking(), r.dt, r.skin);
+    let frame = |e: &Engine| Frame {
+        step: e.step,
+        ids: (1..=e.sys.len() as u64).collect(),
+        types: e.sys.body.iter().map(|b| b + 1).collect(),
+        pos: e.sys.pos.iter().map(|p| [p.x, p.y, p.z]).collect(),
+        vel: e.sys.vel.iter().map(|p| [p.x, p.y, p.z]).collect(),
+    };
+    let bond_set = |e: &Engine| {
+        e.sys
+            .bonds
+            .iter()
+            .map(|b| {
+                let (i, j) = (b.i as u64 + 1, b.j as u64 + 1);
+                (i.min(j), i.max(j))
+            })
+            .collect::<BTreeSet<_>>()
+    };
+    let range = |e: &Engine, m: &mut (f64, f64)| {
+        for b in &e.sys.bonds {
+            let l = (e.sys.pos[b.i as usize] - e.sys.pos[b.j as usize]).norm();
+            *m = (m.0.min(l), m.1.max(l));
+        }
+    };
+    let forces0 = e.sys.force.iter().map(|f| [f.x, f.y, f.z]).collect();
+    let mut frames = vec![frame(&e)];
+    let mut bonds = vec![(0, bond_set(&e))];
+    let mut thermo = vec![Ledger::of(&e)];
+    let mut breaks = Vec::new();
+    let mut bond_range = (f64::INFINITY, 0.0);
+    range(&e, &mut bond_range);
+    for step in 1..=steps {
+        let tally = step % r.thermo_every == 0 || step == steps;
+        let n = e.step(tally);
+        if n > 0 {
+            breaks.push((step, n));
+        }
+        if steps <= 10_000 && e.sys.len() < 10 {
+            range(&e, &mut bond_range);
+        }
+        if tally {
+            thermo.push(Ledger::of(&e));
+        }
+        if r.dump_every > 0 && step % r.dump_every == 0 {
+            frames.push(frame(&e));
+            bonds.push((step, bond_set(&e)));
+        }
+    }
+    HviRun {
+        run: Run {
+            origin: format!("hvi-dem {}", scene.name),
+            frames,
+            dt: Some(r.dt),
+        },
+        forces0,
+        bonds,
+        thermo,
+        breaks,
+        bond_range,
+    }
+}
+
+/// Everything the cross-check of one scene needs, computed once per test process.
+#[derive(Debug)]
+pub struct Runs {
+    pub scene: Scene,
+    pub sys: System,
+    pub hvi: HviRun,
+    pub serial: LammpsRun,
+    pub ranks2: LammpsRun,
+}
+
+pub fn runs(name: &str) -> Arc<Runs> {
+    static CACHE: OnceLock<Mutex<HashMap<String, Arc<OnceLock<Arc<Runs>>>>>> = OnceLock::new();
+    let slot = CACHE
+        .get_or_init(Default::default)
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .entry(name.to_string())
+        .or_default()
+        .clone();
+    slot.get_or_init(|| {
+        let scene = Scene::load(&inputs().join(name).join("scene.toml")).unwrap();
+        let sys = scene.build().unwrap();
+        let base = Path::new(env!("CARGO_TARGET_TMPDIR")).join("lammps-check").join(name);
+        let serial = run_lammps(&scene, &sys, &base.join("serial"), 1);
+        let ranks2 = run_lammps(&scene, &sys, &base.join("np2"), 2);
+        let hvi = run_hvi(&scene);
+        Arc::new(Runs {
+            scene,
+            sys,
+            hvi,
+            serial,
+            ranks2,
+        })
+    })
+    .clone()
+}

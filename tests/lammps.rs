@@ -1,0 +1,336 @@
+//! The LAMMPS cross-check: every canonical scene in `lammps-inputs/` is run by LAMMPS
+//! (serially, and on 2 MPI ranks for the envelope) and by hvi-dem, and compared at every
+//! dump and thermo step. Bounds (derived in docs/lammps.md):
+//!
+//! - forces at step 0, same positions: `|ΔF_i| ≤ 1e-13 · S_i`, `S_i` the sum of the
+//!   magnitudes of the terms that make up `F_i` (the scale of its rounding error);
+//! - positions and velocities: `max(10 × running max of the 1-vs-2-rank envelope, n·u·X)`
+//!   at step n ([`hvi_dem::compare::Bound`]);
+//! - each energy term: `max(10 × running max of its envelope, (N + 8)·u·E)`, `E` the
+//!   largest total of the run;
+//! - bond counts and the set of intact bonds: identical while the envelope is below 1e-6.
+//!
+//! LAMMPS comes from `HVI_DEM_LMP` or a venv under target/ installed on first use; when
+//! it cannot be had, the tests fail with the setup command.
+
+mod common;
+
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+
+use common::{inputs, runs, Runs, SCENES};
+use hvi_dem::compare::{bounds, compare, first_exit, horizon, table, Bound, Point};
+use hvi_dem::io::lammps::{deck, DeckOptions};
+use hvi_dem::scene::Scene;
+
+/// Envelope factor: hvi-dem sums every particle's forces in another order than LAMMPS,
+/// while 1 vs 2 ranks changes the order only for particles near the rank boundary, so
+/// hvi-dem's first-step differences are seeded on more particles; both then grow at the
+/// same (Lyapunov) rate. Measured ratio hvi-dem/envelope: ≤ 5.3 (impact), ≤ 2 (block6).
+const FACTOR: f64 = 10.0;
+
+/// Positions agree to this for the broken-bond sets to be held identical.
+const HORIZON: f64 = 1e-6;
+
+const U: f64 = f64::EPSILON / 2.0;
+
+/// Largest `|ΔF_i| / S_i` at step 0.
+fn force_check(r: &Runs) -> f64 {
+    let m = &r.scene.material;
+    let (eps, sig, cut) = (m.epsilon, m.sigma, m.contact().cutoff());
+    let sys = &r.sys;
+    let n = sys.len();
+    let mut scale = vec![0.0f64; n];
+    for i in 0..n {
+        for j in i + 1..n {
+            let d = (sys.pos[i] - sys.pos[j]).norm();
+            if d < cut {
+                // F = 48εσ¹²/r¹³ − 24εσ⁶/r⁷: the two terms' magnitudes
+                let s = 48.0 * eps * sig.powi(12) / d.powi(13) + 24.0 * eps * sig.powi(6) / d.powi(7);
+                scale[i] += s;
+                scale[j] += s;
+            }
+        }
+    }
+    let r0 = m.bond().rest_length();
+    for b in &sys.bonds {
+        let d = (sys.pos[b.i as usize] - sys.pos[b.j as usize]).norm();
+        if d > r0 {
+            let s = m.kappa * (d + r0);
+            scale[b.i as usize] += s;
+            scale[b.j as usize] += s;
+        }
+    }
+    let mut worst = 0.0f64;
+    for i in 0..n {
+        let (a, b) = (r.hvi.forces0[i], r.serial.forces0[i]);
+        let df = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+        let rel = if scale[i] > 0.0 {
+            df / scale[i]
+        } else if df == 0.0 {
+            0.0
+        } else {
+            f64::INFINITY
+        };
+        worst = worst.max(rel);
+    }
+    worst
+}
+
+/// The cross-check of one scene; returns a summary and writes the comparison table into
+/// the scene's check folder (read by verification/lammps/report.py).
+fn cross_check(name: &str) -> String {
+    let r = runs(name);
+    let mut failures = Vec::new();
+    let mut summary = String::new();
+
+    // Forces at step 0.
+    let fw = force_check(&r);
+    if !(fw <= 1e-13) {
+        failures.push(format!("step-0 forces differ by {fw:.3e} of their term scale (bound 1e-13)"));
+    }
+
+    // Positions and velocities at every dump step.
+    let err = compare(&r.hvi.run, &r.serial.run).unwrap();
+    let env = compare(&r.serial.run, &r.ranks2.run).unwrap();
+    let bound = Bound::new(FACTOR, &r.serial.run);
+    if let Some((p, what)) = first_exit(&err, &env, &bound) {
+        let b = bounds(&env, &bound);
+        let (_, bx, bv) = b.iter().find(|x| x.0 == p.step).unwrap();
+        failures.push(format!(
+            "{what} leaves the envelope at step {}: |Δx| {:.3e} (bound {bx:.3e}), |Δv| {:.3e} (bound {bv:.3e})",
+            p.step, p.dx, p.dv
+        ));
+    }
+    let trusted: BTreeSet<u64> = env
+        .iter()
+        .filter(|p| p.dx < HORIZON)
+        .map(|p| p.step)
+        .collect();
+
+    // Intact bonds at every dump step within the horizon.
+    for ((s, hv), (s2, lm)) in r.hvi.bonds.iter().zip(&r.serial.bonds) {
+        assert_eq!(s, s2, "bond dumps on different schedules");
+        if trusted.contains(s) && hv != lm {
+            let only_h: Vec<_> = hv.difference(lm).take(5).collect();
+            let only_l: Vec<_> = lm.difference(hv).take(5).collect();
+            failures.push(format!(
+                "step {s}: intact bonds differ: only hvi-dem {only_h:?}, only LAMMPS {only_l:?}"
+            ));
+            break;
+        }
+    }
+    if r.hvi.bonds.len() != r.serial.bonds.len() {
+        failures.push(format!(
+            "{} bond frames from hvi-dem, {} from LAMMPS",
+            r.hvi.bonds.len(),
+            r.serial.bonds.len()
+        ));
+    }
+
+    // Energies and bond counts at every thermo row.
+    let (l1, l2) = (&r.serial.thermo, &r.ranks2.thermo);
+    if l1.len() != r.hvi.thermo.len() || l2.len() != l1.len() {
+        failures.push(format!(
+            "thermo rows: hvi-dem {}, LAMMPS serial {}, 2 ranks {}",
+            r.hvi.thermo.len(),
+            l1.len(),
+            l2.len()
+        ));
+    }
+    let n = r.sys.len() as f64;
+    let e_scale = r
+        .hvi
+        .thermo
+        .iter()
+        .map(|l| l.kinetic + l.contact + l.bond + l.broken)
+        .fold(0.0, f64::max);
+    let floor = (n + 8.0) * U * e_scale;
+    let bonded = l1.first().is_some_and(|row| row.contains_key("E_bond"));
+    let mut columns: Vec<(&str, fn(&hvi_dem::ledger::Ledger) -> f64)> = vec![
+        ("KinEng", |l| l.kinetic),
+        ("E_vdwl", |l| l.contact),
+        ("TotEng", |l| l.total - l.broken),
+    ];
+    if bonded {
+        columns.push(("E_bond", |l| l.bond));
+        columns.push(("Bonds", |l| l.bonds as f64));
+    }
+    let mut energy_worst = Vec::new();
+    for (col, of) in columns {
+        let (mut env_max, mut worst, mut worst_env) = (0.0f64, 0.0f64, 0.0f64);
+        for ((h, a), b) in r.hvi.thermo.iter().zip(l1).zip(l2) {
+            assert_eq!(h.step as f64, a["Step"]);
+            env_max = env_max.max((a[col] - b[col]).abs());
+            let d = (of(h) - a[col]).abs();
+            let allowed = if col == "Bonds" {
+                0.0
+            } else {
+                (FACTOR * env_max).max(floor)
+            };
+            if !(d <= allowed) {
+                failures.push(format!(
+                    "step {}: {col} differs by {d:.3e} (hvi-dem {}, LAMMPS {}; bound {allowed:.3e})",
+                    h.step,
+                    of(h),
+                    a[col]
+                ));
+                break;
+            }
+            worst = worst.max(d);
+            worst_env = env_max;
+        }
+        energy_worst.push(format!("{col} {worst:.2e} (env {worst_env:.2e})"));
+    }
+
+    let max = |p: &[Point]| p.iter().fold((0.0f64, 0.0f64), |m, q| (m.0.max(q.dx), m.1.max(q.dv)));
+    let (ex, ev) = max(&err);
+    let (nx, nv) = max(&env);
+    let breaks_h = r.hvi.bonds.first().map_or(0, |b| b.1.len()) - r.hvi.bonds.last().map_or(0, |b| b.1.len());
+    let breaks_l = r.serial.bonds.first().map_or(0, |b| b.1.len()) - r.serial.bonds.last().map_or(0, |b| b.1.len());
+    let _ = writeln!(
+        summary,
+        "scene {name}: {} particles, {} steps, {} dump frames\n  hvi-dem–LAMMPS max |Δx| {ex:.3e}, max |Δv| {ev:.3e}\n  LAMMPS 1–2 ranks max |Δx| {nx:.3e}, max |Δv| {nv:.3e}\n  horizon (|Δx| ≥ {HORIZON:e}): hvi-dem–LAMMPS {:?}, LAMMPS–LAMMPS {:?}\n  bonds broken: hvi-dem {breaks_h}, LAMMPS {breaks_l}; step-0 force error {fw:.2e} of term scale\n  energies, max |Δ|: {}",
+        r.sys.len(),
+        r.scene.steps(),
+        err.len(),
+        horizon(&err, HORIZON),
+        horizon(&env, HORIZON),
+        energy_worst.join(", ")
+    );
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("lammps-check").join(name);
+    std::fs::write(dir.join("compare.tsv"), table(&err, Some((&env, &bound)), Some(r.scene.run.dt))).unwrap();
+    std::fs::write(dir.join("summary.txt"), &summary).unwrap();
+    eprint!("{summary}");
+    assert!(failures.is_empty(), "scene {name}:\n{}\n{summary}", failures.join("\n"));
+    summary
+}
+
+#[test]
+fn committed_decks_are_what_deck_generates() {
+    for name in SCENES {
+        let dir = inputs().join(name);
+        let scene = Scene::load(&dir.join("scene.toml")).unwrap();
+        let d = deck(&scene, &scene.build().unwrap(), DeckOptions::default()).unwrap();
+        let committed = std::fs::read_to_string(dir.join("in.lammps")).unwrap_or_default();
+        assert!(
+            committed == d.input,
+            "lammps-inputs/{name}/in.lammps differs from what `hvi-dem deck` writes now; regenerate: cargo run --release -- deck lammps-inputs/{name}/scene.toml --out lammps-inputs/{name}"
+        );
+        if let Ok(data) = std::fs::read_to_string(dir.join("data.lammps")) {
+            assert!(
+                data == d.data,
+                "lammps-inputs/{name}/data.lammps is stale; regenerate it with: cargo run --release -- deck lammps-inputs/{name}/scene.toml --out lammps-inputs/{name}"
+            );
+        }
+        assert!(dir.join("README.md").is_file(), "lammps-inputs/{name}/README.md is missing");
+    }
+}
+
+#[test]
+fn the_all_rule_is_refused_with_the_hint() {
+    let text = std::fs::read_to_string(inputs().join("chain3/scene.toml"))
+        .unwrap()
+        .replace("rule = \"lammps\"", "rule = \"all\"");
+    let scene = Scene::from_toml(&text, "t").unwrap();
+    let e = deck(&scene, &scene.build().unwrap(), DeckOptions::default()).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.starts_with("breaking.rule") && msg.contains("use rule = \"lammps\""), "{msg}");
+    assert_eq!(e.exit_code(), 2);
+}
+
+#[test]
+fn a_lammps_data_file_becomes_the_same_body() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("data-body");
+    let scene = Scene::load(&inputs().join("block6/scene.toml")).unwrap();
+    let sys = scene.build().unwrap();
+    let d = deck(&scene, &sys, DeckOptions::default()).unwrap();
+    hvi_dem::io::lammps::write_deck(&dir, &d).unwrap();
+    let text = "name = \"from-data\"\n[run]\ndt = 0.002\nsteps = 10\n[[body]]\nname = \"block\"\nshape = { kind = \"lammps_data\", file = \"data.lammps\" }\n";
+    std::fs::write(dir.join("scene.toml"), text).unwrap();
+    let again = Scene::load(&dir.join("scene.toml")).unwrap().build().unwrap();
+    assert_eq!(again.pos, sys.pos);
+    assert_eq!(again.vel, sys.vel);
+    assert_eq!(again.bonds, sys.bonds);
+    std::fs::write(dir.join("bad.lammps"), d.data.replace("Atoms # bond", "Atoms # atomic")).unwrap();
+    let e = Scene::from_toml_in(&text.replace("data.lammps", "bad.lammps"), "s.toml", &dir).unwrap_err();
+    assert!(e.to_string().contains("body[0].shape.file") && e.to_string().contains("'atomic'"), "{e}");
+}
+
+#[test]
+fn headon_contact_only() {
+    cross_check("headon");
+    let r = runs("headon");
+    assert!(r.hvi.thermo.iter().any(|l| l.contact > 0.1), "the pair never pressed into contact");
+    assert!(!r.serial.run.frames.is_empty() && !r.sys.bonds.iter().any(|_| true));
+}
+
+#[test]
+fn bonded_pair_crosses_r_eq_both_ways() {
+    cross_check("bonded-pair");
+    let r = runs("bonded-pair");
+    let r_eq = r.scene.material.r_eq();
+    let (lo, hi) = r.hvi.bond_range;
+    assert!(lo < r_eq - 0.02 && hi > r_eq + 0.1, "bond length range {lo}..{hi} does not straddle r_eq");
+}
+
+#[test]
+fn bond_stretched_until_it_breaks() {
+    cross_check("bond-break");
+    let r = runs("bond-break");
+    assert_eq!(r.hvi.breaks.len(), 1, "{:?}", r.hvi.breaks);
+    assert_eq!(r.serial.thermo.last().unwrap()["f_BRK[2]"], 1.0);
+}
+
+#[test]
+fn chain_breaks_one_bond_per_atom_per_step() {
+    cross_check("chain3");
+    let r = runs("chain3");
+    // both bonds pass r_cut on the same step; one breaks then, the other a step later,
+    // in both codes (thermo every step: f_BRK[1] is the breaks of that step)
+    let (n, k) = r.hvi.breaks[0];
+    assert_eq!(r.hvi.breaks, vec![(n, 1), (n + 1, 1)], "hvi-dem: {:?}", r.hvi.breaks);
+    assert_eq!(k, 1);
+    let lammps: Vec<(u64, usize)> = r
+        .serial
+        .thermo
+        .iter()
+        .filter(|row| row["f_BRK[1]"] > 0.0)
+        .map(|row| (row["Step"] as u64, row["f_BRK[1]"] as usize))
+        .collect();
+    assert_eq!(lammps, r.hvi.breaks);
+    // the first to go is the first in bond order, 1-2
+    let after = &r.serial.bonds.iter().find(|b| b.0 == n).unwrap().1;
+    assert_eq!(after.iter().collect::<Vec<_>>(), vec![&(2, 3)]);
+}
+
+#[test]
+fn thermal_block_without_breaking() {
+    cross_check("block6");
+    let r = runs("block6");
+    assert!(r.hvi.breaks.is_empty());
+}
+
+#[test]
+fn impact_with_breaking() {
+    cross_check("impact");
+    let r = runs("impact");
+    let broken = r.hvi.breaks.iter().map(|b| b.1).sum::<usize>();
+    assert!(broken > 100, "only {broken} bonds broke: the scene no longer tests breaking");
+}
+
+/// The deck runs unchanged on several MPI ranks: the 2-rank run stays within the envelope
+/// the serial run has against hvi-dem — the same bound, the other way round — and breaks
+/// the same bonds at every dump step.
+#[test]
+fn impact_two_ranks_stay_within_the_serial_envelope() {
+    let r = runs("impact");
+    let err = compare(&r.ranks2.run, &r.serial.run).unwrap();
+    let env = compare(&r.hvi.run, &r.serial.run).unwrap();
+    let bound = Bound::new(FACTOR, &r.serial.run);
+    assert_eq!(first_exit(&err, &env, &bound), None);
+    for ((s, a), (_, b)) in r.ranks2.bonds.iter().zip(&r.serial.bonds) {
+        assert!(a == b, "step {s}: 2-rank and serial runs differ in intact bonds");
+    }
+    assert_eq!(r.ranks2.bonds.len(), r.serial.bonds.len());
+}

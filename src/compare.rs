@@ -126,17 +126,21 @@ fn frame_difference(a: &Frame, b: &Frame, oa: &str, ob: &str) -> Result<Point, E
     };
     for i in 0..a.ids.len() {
         let (dx, dv) = (dist(&a.pos[i], &b.pos[i]), dist(&a.vel[i], &b.vel[i]));
-        // `!(x <= y)` so that a NaN counts as the largest difference.
-        if !(dx <= pt.dx) {
+        if above(dx, pt.dx) {
             pt.dx = dx;
             pt.worst_x = a.ids[i];
         }
-        if !(dv <= pt.dv) {
+        if above(dv, pt.dv) {
             pt.dv = dv;
             pt.worst_v = a.ids[i];
         }
     }
     Ok(pt)
+}
+
+/// `v > limit`, counting NaN as above any limit (a NaN difference is a failure).
+fn above(v: f64, limit: f64) -> bool {
+    v > limit || v.is_nan()
 }
 
 /// The bound an error is held to, per quantity, at step n:
@@ -201,9 +205,9 @@ pub fn first_exit(
     let b = bounds(envelope, bound);
     err.iter().find_map(|p| {
         let (_, bx, bv) = *b.iter().find(|(s, _, _)| *s == p.step)?;
-        if !(p.dx <= bx) {
+        if above(p.dx, bx) {
             Some((*p, "position"))
-        } else if !(p.dv <= bv) {
+        } else if above(p.dv, bv) {
             Some((*p, "velocity"))
         } else {
             None
@@ -214,7 +218,10 @@ pub fn first_exit(
 /// The divergence horizon: the first step at which `points` reach `threshold` in
 /// position, when they do.
 pub fn horizon(points: &[Point], threshold: f64) -> Option<u64> {
-    points.iter().find(|p| !(p.dx < threshold)).map(|p| p.step)
+    points
+        .iter()
+        .find(|p| p.dx >= threshold || p.dx.is_nan())
+        .map(|p| p.step)
 }
 
 /// The comparison as a tab-separated table: step, time (when `dt` is known), |Δx|, |Δv|,
@@ -245,10 +252,13 @@ pub fn table(err: &[Point], envelope: Option<(&[Point], &Bound)>, dt: Option<f64
     s
 }
 
+/// A line to plot: `(step, value)` points and an RGB colour.
+pub type Series<'a> = (&'a [(u64, f64)], [u8; 3]);
+
 /// Plot series on a log-scale y axis against step as a PNG without text (the caller
 /// describes the axes): white background, light grey lines at every decade, each series a
 /// coloured polyline; zeros are drawn at the bottom edge. Returns the decade range drawn.
-pub fn plot_png(path: &Path, series: &[(&[(u64, f64)], [u8; 3])]) -> Result<(i32, i32), Error> {
+pub fn plot_png(path: &Path, series: &[Series]) -> Result<(i32, i32), Error> {
     let (w, h) = (800usize, 500usize);
     let positive = series
         .iter()

@@ -267,8 +267,7 @@ fn compare_runs(
             lines.push((series(|p| p.dx, env), [30, 60, 200]));
             lines.push((series(|p| p.dv, env), [60, 180, 220]));
         }
-        let refs: Vec<(&[(u64, f64)], [u8; 3])> =
-            lines.iter().map(|(s, c)| (s.as_slice(), *c)).collect();
+        let refs: Vec<compare::Series> = lines.iter().map(|(s, c)| (s.as_slice(), *c)).collect();
         let png = dir.join("compare.png");
         let (d0, d1) = compare::plot_png(&png, &refs)?;
         println!(

@@ -1,10 +1,10 @@
 //! The LAMMPS cross-check: every canonical scene in `lammps-inputs/` is run by LAMMPS
-//! (serially, and on 2 MPI ranks for the envelope) and by hvi-dem, and compared at every
+//! (serially, and on 2 MPI ranks or 2 OpenMP threads for the envelope) and by hvi-dem, and compared at every
 //! dump and thermo step. Bounds (derived in docs/lammps.md):
 //!
 //! - forces at step 0, same positions: `|ΔF_i| ≤ 1e-13 · S_i`, `S_i` the sum of the
 //!   magnitudes of the terms that make up `F_i` (the scale of its rounding error);
-//! - positions and velocities: `max(10 × running max of the 1-vs-2-rank envelope, n·u·X)`
+//! - positions and velocities: `max(10 × running max of the LAMMPS–LAMMPS envelope, n·u·X)`
 //!   at step n ([`hvi_dem::compare::Bound`]);
 //! - each energy term: `max(10 × running max of its envelope, (N + 8)·u·E)`, `E` the
 //!   largest total of the run;
@@ -34,39 +34,52 @@ const HORIZON: f64 = 1e-6;
 
 const U: f64 = f64::EPSILON / 2.0;
 
-/// Largest `|ΔF_i| / S_i` at step 0.
-fn force_check(r: &Runs) -> f64 {
+/// Largest `|ΔF_i| / S_i` between hvi-dem's forces `mine` and LAMMPS's `theirs` at the
+/// same positions `pos` and bonds, and the largest |F_i|. `S_i` sums the magnitudes of the
+/// terms of `F_i` — `48εσ¹²/r¹³ + 24εσ⁶/r⁷` per contact, `κ(r + r_eq)` per stretched
+/// bond — which is what rounding error scales with (a force summing to ~0 from large
+/// terms cannot agree better than they round).
+fn force_error(
+    r: &Runs,
+    pos: &[nalgebra::Vector3<f64>],
+    bonds: &[hvi_dem::model::BondPair],
+    mine: &[[f64; 3]],
+    theirs: &[[f64; 3]],
+) -> (f64, f64) {
     let m = &r.scene.material;
-    let (eps, sig, cut) = (m.epsilon, m.sigma, m.contact().cutoff());
-    let sys = &r.sys;
-    let n = sys.len();
+    let (eps, sig) = (m.epsilon, m.sigma);
+    let mut nl = hvi_dem::neighbor::NeighborList::new(m.contact().cutoff(), 0.0);
+    nl.build(pos);
+    let n = pos.len();
     let mut scale = vec![0.0f64; n];
     for i in 0..n {
-        for j in i + 1..n {
-            let d = (sys.pos[i] - sys.pos[j]).norm();
-            if d < cut {
-                // F = 48εσ¹²/r¹³ − 24εσ⁶/r⁷: the two terms' magnitudes
-                let s = 48.0 * eps * sig.powi(12) / d.powi(13) + 24.0 * eps * sig.powi(6) / d.powi(7);
+        for &j in nl.partners(i) {
+            let j = j as usize;
+            let d = (pos[i] - pos[j]).norm();
+            if d < m.contact().cutoff() {
+                let s =
+                    48.0 * eps * sig.powi(12) / d.powi(13) + 24.0 * eps * sig.powi(6) / d.powi(7);
                 scale[i] += s;
                 scale[j] += s;
             }
         }
     }
     let r0 = m.bond().rest_length();
-    for b in &sys.bonds {
-        let d = (sys.pos[b.i as usize] - sys.pos[b.j as usize]).norm();
+    for b in bonds {
+        let d = (pos[b.i as usize] - pos[b.j as usize]).norm();
         if d > r0 {
             let s = m.kappa * (d + r0);
             scale[b.i as usize] += s;
             scale[b.j as usize] += s;
         }
     }
-    let mut worst = 0.0f64;
-    for i in 0..n {
-        let (a, b) = (r.hvi.forces0[i], r.serial.forces0[i]);
+    let (mut worst, mut fmax) = (0.0f64, 0.0f64);
+    for (i, &s) in scale.iter().enumerate() {
+        let (a, b) = (mine[i], theirs[i]);
+        fmax = fmax.max((b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt());
         let df = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
-        let rel = if scale[i] > 0.0 {
-            df / scale[i]
+        let rel = if s > 0.0 {
+            df / s
         } else if df == 0.0 {
             0.0
         } else {
@@ -74,7 +87,51 @@ fn force_check(r: &Runs) -> f64 {
         };
         worst = worst.max(rel);
     }
-    worst
+    (worst, fmax)
+}
+
+/// Forces at identical positions: at step 0 (the scene's initial state), and at LAMMPS's
+/// last dump frame, whose positions and intact bonds are handed to a fresh engine. Returns
+/// `(error, max |F|)` for each.
+fn force_checks(r: &Runs) -> [(f64, f64); 2] {
+    let first = force_error(
+        r,
+        &r.sys.pos,
+        &r.sys.bonds,
+        &r.hvi.forces0,
+        &r.serial.forces0,
+    );
+    let frame = r.serial.run.frames.last().unwrap();
+    let (_, intact) = r.serial.bonds.last().unwrap();
+    let mut sys = r.sys.clone();
+    sys.pos = frame
+        .pos
+        .iter()
+        .map(|p| nalgebra::Vector3::from(*p))
+        .collect();
+    sys.vel = frame
+        .vel
+        .iter()
+        .map(|p| nalgebra::Vector3::from(*p))
+        .collect();
+    sys.bonds = intact
+        .iter()
+        .map(|&(i, j)| hvi_dem::model::BondPair {
+            i: i as u32 - 1,
+            j: j as u32 - 1,
+        })
+        .collect();
+    let (pos, bonds) = (sys.pos.clone(), sys.bonds.clone());
+    let e = hvi_dem::integrate::Engine::new(
+        sys,
+        &r.scene.material,
+        None,
+        r.scene.run.dt,
+        r.scene.run.skin,
+    );
+    let mine: Vec<[f64; 3]> = e.sys.force.iter().map(|f| [f.x, f.y, f.z]).collect();
+    let last = force_error(r, &pos, &bonds, &mine, &r.serial.forces_last);
+    [first, last]
 }
 
 /// The cross-check of one scene; returns a summary and writes the comparison table into
@@ -84,15 +141,20 @@ fn cross_check(name: &str) -> String {
     let mut failures = Vec::new();
     let mut summary = String::new();
 
-    // Forces at step 0.
-    let fw = force_check(&r);
-    if !(fw <= 1e-13) {
-        failures.push(format!("step-0 forces differ by {fw:.3e} of their term scale (bound 1e-13)"));
+    // Forces on identical positions.
+    let forces = force_checks(&r);
+    for ((fw, _), at) in forces.iter().zip(["step 0", "the last dump step"]) {
+        if *fw > 1e-13 || fw.is_nan() {
+            failures.push(format!(
+                "forces at {at} differ by {fw:.3e} of their term scale (bound 1e-13)"
+            ));
+        }
     }
+    let [(fw, fmax), (fw_last, fmax_last)] = forces;
 
     // Positions and velocities at every dump step.
     let err = compare(&r.hvi.run, &r.serial.run).unwrap();
-    let env = compare(&r.serial.run, &r.ranks2.run).unwrap();
+    let env = compare(&r.serial.run, &r.envelope.run).unwrap();
     let bound = Bound::new(FACTOR, &r.serial.run);
     if let Some((p, what)) = first_exit(&err, &env, &bound) {
         let b = bounds(&env, &bound);
@@ -129,10 +191,10 @@ fn cross_check(name: &str) -> String {
     }
 
     // Energies and bond counts at every thermo row.
-    let (l1, l2) = (&r.serial.thermo, &r.ranks2.thermo);
+    let (l1, l2) = (&r.serial.thermo, &r.envelope.thermo);
     if l1.len() != r.hvi.thermo.len() || l2.len() != l1.len() {
         failures.push(format!(
-            "thermo rows: hvi-dem {}, LAMMPS serial {}, 2 ranks {}",
+            "thermo rows: hvi-dem {}, LAMMPS serial {}, envelope run {}",
             r.hvi.thermo.len(),
             l1.len(),
             l2.len()
@@ -147,7 +209,8 @@ fn cross_check(name: &str) -> String {
         .fold(0.0, f64::max);
     let floor = (n + 8.0) * U * e_scale;
     let bonded = l1.first().is_some_and(|row| row.contains_key("E_bond"));
-    let mut columns: Vec<(&str, fn(&hvi_dem::ledger::Ledger) -> f64)> = vec![
+    type Column = (&'static str, fn(&hvi_dem::ledger::Ledger) -> f64);
+    let mut columns: Vec<Column> = vec![
         ("KinEng", |l| l.kinetic),
         ("E_vdwl", |l| l.contact),
         ("TotEng", |l| l.total - l.broken),
@@ -168,7 +231,7 @@ fn cross_check(name: &str) -> String {
             } else {
                 (FACTOR * env_max).max(floor)
             };
-            if !(d <= allowed) {
+            if d > allowed || d.is_nan() {
                 failures.push(format!(
                     "step {}: {col} differs by {d:.3e} (hvi-dem {}, LAMMPS {}; bound {allowed:.3e})",
                     h.step,
@@ -183,26 +246,42 @@ fn cross_check(name: &str) -> String {
         energy_worst.push(format!("{col} {worst:.2e} (env {worst_env:.2e})"));
     }
 
-    let max = |p: &[Point]| p.iter().fold((0.0f64, 0.0f64), |m, q| (m.0.max(q.dx), m.1.max(q.dv)));
+    let max = |p: &[Point]| {
+        p.iter()
+            .fold((0.0f64, 0.0f64), |m, q| (m.0.max(q.dx), m.1.max(q.dv)))
+    };
     let (ex, ev) = max(&err);
     let (nx, nv) = max(&env);
-    let breaks_h = r.hvi.bonds.first().map_or(0, |b| b.1.len()) - r.hvi.bonds.last().map_or(0, |b| b.1.len());
-    let breaks_l = r.serial.bonds.first().map_or(0, |b| b.1.len()) - r.serial.bonds.last().map_or(0, |b| b.1.len());
+    let breaks_h =
+        r.hvi.bonds.first().map_or(0, |b| b.1.len()) - r.hvi.bonds.last().map_or(0, |b| b.1.len());
+    let breaks_l = r.serial.bonds.first().map_or(0, |b| b.1.len())
+        - r.serial.bonds.last().map_or(0, |b| b.1.len());
     let _ = writeln!(
         summary,
-        "scene {name}: {} particles, {} steps, {} dump frames\n  hvi-dem–LAMMPS max |Δx| {ex:.3e}, max |Δv| {ev:.3e}\n  LAMMPS 1–2 ranks max |Δx| {nx:.3e}, max |Δv| {nv:.3e}\n  horizon (|Δx| ≥ {HORIZON:e}): hvi-dem–LAMMPS {:?}, LAMMPS–LAMMPS {:?}\n  bonds broken: hvi-dem {breaks_h}, LAMMPS {breaks_l}; step-0 force error {fw:.2e} of term scale\n  energies, max |Δ|: {}",
+        "scene {name}: {} particles, {} steps, {} dump frames\n  hvi-dem–LAMMPS max |Δx| {ex:.3e}, max |Δv| {ev:.3e}\n  LAMMPS–LAMMPS ({:?}) max |Δx| {nx:.3e}, max |Δv| {nv:.3e}\n  horizon (|Δx| ≥ {HORIZON:e}): hvi-dem–LAMMPS {:?}, LAMMPS–LAMMPS {:?}\n  bonds broken: hvi-dem {breaks_h}, LAMMPS {breaks_l}; force error on identical positions, step 0: {fw:.2e} of term scale (max |F| {fmax:.3e}), last frame: {fw_last:.2e} (max |F| {fmax_last:.3e})\n  energies, max |Δ|: {}",
         r.sys.len(),
         r.scene.steps(),
         err.len(),
+        common::envelope_mode(name),
         horizon(&err, HORIZON),
         horizon(&env, HORIZON),
         energy_worst.join(", ")
     );
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("lammps-check").join(name);
-    std::fs::write(dir.join("compare.tsv"), table(&err, Some((&env, &bound)), Some(r.scene.run.dt))).unwrap();
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("lammps-check")
+        .join(name);
+    std::fs::write(
+        dir.join("compare.tsv"),
+        table(&err, Some((&env, &bound)), Some(r.scene.run.dt)),
+    )
+    .unwrap();
     std::fs::write(dir.join("summary.txt"), &summary).unwrap();
     eprint!("{summary}");
-    assert!(failures.is_empty(), "scene {name}:\n{}\n{summary}", failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "scene {name}:\n{}\n{summary}",
+        failures.join("\n")
+    );
     summary
 }
 
@@ -223,7 +302,10 @@ fn committed_decks_are_what_deck_generates() {
                 "lammps-inputs/{name}/data.lammps is stale; regenerate it with: cargo run --release -- deck lammps-inputs/{name}/scene.toml --out lammps-inputs/{name}"
             );
         }
-        assert!(dir.join("README.md").is_file(), "lammps-inputs/{name}/README.md is missing");
+        assert!(
+            dir.join("README.md").is_file(),
+            "lammps-inputs/{name}/README.md is missing"
+        );
     }
 }
 
@@ -235,7 +317,10 @@ fn the_all_rule_is_refused_with_the_hint() {
     let scene = Scene::from_toml(&text, "t").unwrap();
     let e = deck(&scene, &scene.build().unwrap(), DeckOptions::default()).unwrap_err();
     let msg = e.to_string();
-    assert!(msg.starts_with("breaking.rule") && msg.contains("use rule = \"lammps\""), "{msg}");
+    assert!(
+        msg.starts_with("breaking.rule") && msg.contains("use rule = \"lammps\""),
+        "{msg}"
+    );
     assert_eq!(e.exit_code(), 2);
 }
 
@@ -248,20 +333,34 @@ fn a_lammps_data_file_becomes_the_same_body() {
     hvi_dem::io::lammps::write_deck(&dir, &d).unwrap();
     let text = "name = \"from-data\"\n[run]\ndt = 0.002\nsteps = 10\n[[body]]\nname = \"block\"\nshape = { kind = \"lammps_data\", file = \"data.lammps\" }\n";
     std::fs::write(dir.join("scene.toml"), text).unwrap();
-    let again = Scene::load(&dir.join("scene.toml")).unwrap().build().unwrap();
+    let again = Scene::load(&dir.join("scene.toml"))
+        .unwrap()
+        .build()
+        .unwrap();
     assert_eq!(again.pos, sys.pos);
     assert_eq!(again.vel, sys.vel);
     assert_eq!(again.bonds, sys.bonds);
-    std::fs::write(dir.join("bad.lammps"), d.data.replace("Atoms # bond", "Atoms # atomic")).unwrap();
-    let e = Scene::from_toml_in(&text.replace("data.lammps", "bad.lammps"), "s.toml", &dir).unwrap_err();
-    assert!(e.to_string().contains("body[0].shape.file") && e.to_string().contains("'atomic'"), "{e}");
+    std::fs::write(
+        dir.join("bad.lammps"),
+        d.data.replace("Atoms # bond", "Atoms # atomic"),
+    )
+    .unwrap();
+    let e = Scene::from_toml_in(&text.replace("data.lammps", "bad.lammps"), "s.toml", &dir)
+        .unwrap_err();
+    assert!(
+        e.to_string().contains("body[0].shape.file") && e.to_string().contains("'atomic'"),
+        "{e}"
+    );
 }
 
 #[test]
 fn headon_contact_only() {
     cross_check("headon");
     let r = runs("headon");
-    assert!(r.hvi.thermo.iter().any(|l| l.contact > 0.1), "the pair never pressed into contact");
+    assert!(
+        r.hvi.thermo.iter().any(|l| l.contact > 0.1),
+        "the pair never pressed into contact"
+    );
     assert!(!r.serial.run.frames.is_empty() && !r.sys.bonds.iter().any(|_| true));
 }
 
@@ -271,7 +370,10 @@ fn bonded_pair_crosses_r_eq_both_ways() {
     let r = runs("bonded-pair");
     let r_eq = r.scene.material.r_eq();
     let (lo, hi) = r.hvi.bond_range;
-    assert!(lo < r_eq - 0.02 && hi > r_eq + 0.1, "bond length range {lo}..{hi} does not straddle r_eq");
+    assert!(
+        lo < r_eq - 0.02 && hi > r_eq + 0.1,
+        "bond length range {lo}..{hi} does not straddle r_eq"
+    );
 }
 
 #[test]
@@ -289,7 +391,12 @@ fn chain_breaks_one_bond_per_atom_per_step() {
     // both bonds pass r_cut on the same step; one breaks then, the other a step later,
     // in both codes (thermo every step: f_BRK[1] is the breaks of that step)
     let (n, k) = r.hvi.breaks[0];
-    assert_eq!(r.hvi.breaks, vec![(n, 1), (n + 1, 1)], "hvi-dem: {:?}", r.hvi.breaks);
+    assert_eq!(
+        r.hvi.breaks,
+        vec![(n, 1), (n + 1, 1)],
+        "hvi-dem: {:?}",
+        r.hvi.breaks
+    );
     assert_eq!(k, 1);
     let lammps: Vec<(u64, usize)> = r
         .serial
@@ -316,7 +423,10 @@ fn impact_with_breaking() {
     cross_check("impact");
     let r = runs("impact");
     let broken = r.hvi.breaks.iter().map(|b| b.1).sum::<usize>();
-    assert!(broken > 100, "only {broken} bonds broke: the scene no longer tests breaking");
+    assert!(
+        broken > 100,
+        "only {broken} bonds broke: the scene no longer tests breaking"
+    );
 }
 
 /// The deck runs unchanged on several MPI ranks: the 2-rank run stays within the envelope
@@ -325,12 +435,16 @@ fn impact_with_breaking() {
 #[test]
 fn impact_two_ranks_stay_within_the_serial_envelope() {
     let r = runs("impact");
-    let err = compare(&r.ranks2.run, &r.serial.run).unwrap();
+    assert_eq!(common::envelope_mode("impact"), common::Mode::TwoRanks);
+    let err = compare(&r.envelope.run, &r.serial.run).unwrap();
     let env = compare(&r.hvi.run, &r.serial.run).unwrap();
     let bound = Bound::new(FACTOR, &r.serial.run);
     assert_eq!(first_exit(&err, &env, &bound), None);
-    for ((s, a), (_, b)) in r.ranks2.bonds.iter().zip(&r.serial.bonds) {
-        assert!(a == b, "step {s}: 2-rank and serial runs differ in intact bonds");
+    for ((s, a), (_, b)) in r.envelope.bonds.iter().zip(&r.serial.bonds) {
+        assert!(
+            a == b,
+            "step {s}: 2-rank and serial runs differ in intact bonds"
+        );
     }
-    assert_eq!(r.ranks2.bonds.len(), r.serial.bonds.len());
+    assert_eq!(r.envelope.bonds.len(), r.serial.bonds.len());
 }

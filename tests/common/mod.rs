@@ -96,7 +96,7 @@ fn find_or_install() -> Result<Lammps, String> {
             String::from_utf8_lossy(&out.stderr).trim()
         ));
     }
-    for package in ["MOLECULE", "MC", "LEPTON"] {
+    for package in ["MOLECULE", "MC", "LEPTON", "OPENMP"] {
         if !help.contains(package) {
             return Err(format!(
                 "{} lacks the {package} package (needed for atom_style bond, fix bond/break, bond_style lepton)",
@@ -167,8 +167,9 @@ pub type ThermoRow = HashMap<String, f64>;
 #[derive(Debug)]
 pub struct LammpsRun {
     pub run: Run,
-    /// `fx fy fz` of every atom (id order) at step 0.
+    /// `fx fy fz` of every atom (id order) at step 0 and at the last dump step.
     pub forces0: Vec<[f64; 3]>,
+    pub forces_last: Vec<[f64; 3]>,
     /// Intact bonds (1-based ids, smaller first) at each dump step.
     pub bonds: Vec<(u64, BTreeSet<(u64, u64)>)>,
     pub thermo: Vec<ThermoRow>,
@@ -177,18 +178,33 @@ pub struct LammpsRun {
 /// Only one LAMMPS process at a time: the machine has two cores and MPI ranks spin.
 static LMP_RUNNING: Mutex<()> = Mutex::new(());
 
-/// Run the deck of `scene` (with force columns and a bond dump) in `dir` on `ranks`
-/// MPI ranks (1: plain serial `lmp`).
-pub fn run_lammps(scene: &Scene, sys: &System, dir: &Path, ranks: u32) -> LammpsRun {
+/// How LAMMPS runs a deck.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mode {
+    Serial,
+    /// `mpiexec -np 2 lmp`.
+    TwoRanks,
+    /// `lmp -sf omp -pk omp 2`: two OpenMP threads.
+    TwoThreads,
+}
+
+/// The LAMMPS–LAMMPS envelope of a scene: 1 vs 2 MPI ranks, except where the 2-rank run
+/// resolves an exact tie between bond lengths differently (chain3: on 2 ranks bond 2-3
+/// breaks first, serially 1-2), which is a different trajectory rather than round-off;
+/// there serial vs 2 OpenMP threads, which keeps the serial bond order.
+pub fn envelope_mode(name: &str) -> Mode {
+    if name == "chain3" {
+        Mode::TwoThreads
+    } else {
+        Mode::TwoRanks
+    }
+}
+
+/// Run the deck of `scene` (with force columns and a bond dump) in `dir`.
+pub fn run_lammps(scene: &Scene, sys: &System, dir: &Path, mode: Mode) -> LammpsRun {
     let l = lammps();
-    let mut d = deck(
-        scene,
-        sys,
-        DeckOptions {
-            forces: true,
-        },
-    )
-    .expect("the canonical scenes have decks");
+    let mut d =
+        deck(scene, sys, DeckOptions { forces: true }).expect("the canonical scenes have decks");
     // The bond list at every dump step, for the broken-bond comparison.
     let bonded = d.input.contains("bond_style");
     if bonded {
@@ -202,12 +218,18 @@ pub fn run_lammps(scene: &Scene, sys: &System, dir: &Path, ranks: u32) -> Lammps
     }
     let _ = std::fs::remove_dir_all(dir);
     write_deck(dir, &d).unwrap();
-    let mut cmd = if ranks == 1 {
-        l.command(&l.lmp)
-    } else {
-        let mut c = l.command(&l.mpiexec);
-        c.arg("-np").arg(ranks.to_string()).arg(&l.lmp);
-        c
+    let mut cmd = match mode {
+        Mode::Serial => l.command(&l.lmp),
+        Mode::TwoRanks => {
+            let mut c = l.command(&l.mpiexec);
+            c.args(["-np", "2"]).arg(&l.lmp);
+            c
+        }
+        Mode::TwoThreads => {
+            let mut c = l.command(&l.lmp);
+            c.args(["-sf", "omp", "-pk", "omp", "2"]);
+            c
+        }
     };
     cmd.args(["-in", "in.lammps", "-log", "log.lammps", "-screen", "none"])
         .current_dir(dir);
@@ -215,16 +237,18 @@ pub fn run_lammps(scene: &Scene, sys: &System, dir: &Path, ranks: u32) -> Lammps
         let _one = LMP_RUNNING.lock().unwrap_or_else(|e| e.into_inner());
         cmd.output()
     };
-    let out = out.unwrap_or_else(|e| {
-        panic!("cannot run {cmd:?}: {e}\nset LAMMPS up with: {SETUP}")
-    });
+    let out =
+        out.unwrap_or_else(|e| panic!("cannot run {cmd:?}: {e}\nset LAMMPS up with: {SETUP}"));
     let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap_or_default();
     assert!(
         out.status.success() && !log.contains("ERROR"),
         "LAMMPS failed in {}: {}\n{}\nset LAMMPS up with: {SETUP}",
         dir.display(),
         String::from_utf8_lossy(&out.stderr),
-        log.lines().filter(|l| l.contains("ERROR")).collect::<Vec<_>>().join("\n")
+        log.lines()
+            .filter(|l| l.contains("ERROR"))
+            .collect::<Vec<_>>()
+            .join("\n")
     );
     let text = std::fs::read_to_string(dir.join("dump.lammpstrj")).unwrap();
     let run = Run {
@@ -235,19 +259,27 @@ pub fn run_lammps(scene: &Scene, sys: &System, dir: &Path, ranks: u32) -> Lammps
     let bonds = if bonded {
         read_local_bonds(&std::fs::read_to_string(dir.join("bonds.local")).unwrap())
     } else {
-        run.frames.iter().map(|f| (f.step, BTreeSet::new())).collect()
+        run.frames
+            .iter()
+            .map(|f| (f.step, BTreeSet::new()))
+            .collect()
     };
     LammpsRun {
-        forces0: first_frame_forces(&text),
+        forces0: frame_forces(&text, false),
+        forces_last: frame_forces(&text, true),
         bonds,
         thermo: read_thermo(&log),
         run,
     }
 }
 
-/// `fx fy fz` columns of the first frame of a dump, in id order.
-fn first_frame_forces(text: &str) -> Vec<[f64; 3]> {
-    let lines: Vec<&str> = text.lines().collect();
+/// `fx fy fz` columns of the first (or last) frame of a dump, in id order.
+fn frame_forces(text: &str, last: bool) -> Vec<[f64; 3]> {
+    let mut lines: Vec<&str> = text.lines().collect();
+    if last {
+        let start = lines.iter().rposition(|l| *l == "ITEM: TIMESTEP").unwrap();
+        lines.drain(..start);
+    }
     let n: usize = lines[3].trim().parse().unwrap();
     let cols: Vec<&str> = lines[8].split_whitespace().skip(2).collect();
     let at = |c: &str| cols.iter().position(|x| *x == c).unwrap();
@@ -277,10 +309,7 @@ fn read_local_bonds(text: &str) -> Vec<(u64, BTreeSet<(u64, u64)>)> {
         let set = rows
             .iter()
             .map(|l| {
-                let f: Vec<u64> = l
-                    .split_whitespace()
-                    .map(|x| x.parse().unwrap())
-                    .collect();
+                let f: Vec<u64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
                 (f[0].min(f[1]), f[0].max(f[1]))
             })
             .collect();
@@ -402,11 +431,13 @@ pub struct Runs {
     pub sys: System,
     pub hvi: HviRun,
     pub serial: LammpsRun,
-    pub ranks2: LammpsRun,
+    /// The second LAMMPS run, of [`envelope_mode`].
+    pub envelope: LammpsRun,
 }
 
 pub fn runs(name: &str) -> Arc<Runs> {
-    static CACHE: OnceLock<Mutex<HashMap<String, Arc<OnceLock<Arc<Runs>>>>>> = OnceLock::new();
+    type Slot = Arc<OnceLock<Arc<Runs>>>;
+    static CACHE: OnceLock<Mutex<HashMap<String, Slot>>> = OnceLock::new();
     let slot = CACHE
         .get_or_init(Default::default)
         .lock()
@@ -417,16 +448,18 @@ pub fn runs(name: &str) -> Arc<Runs> {
     slot.get_or_init(|| {
         let scene = Scene::load(&inputs().join(name).join("scene.toml")).unwrap();
         let sys = scene.build().unwrap();
-        let base = Path::new(env!("CARGO_TARGET_TMPDIR")).join("lammps-check").join(name);
-        let serial = run_lammps(&scene, &sys, &base.join("serial"), 1);
-        let ranks2 = run_lammps(&scene, &sys, &base.join("np2"), 2);
+        let base = Path::new(env!("CARGO_TARGET_TMPDIR"))
+            .join("lammps-check")
+            .join(name);
+        let serial = run_lammps(&scene, &sys, &base.join("serial"), Mode::Serial);
+        let envelope = run_lammps(&scene, &sys, &base.join("envelope"), envelope_mode(name));
         let hvi = run_hvi(&scene);
         Arc::new(Runs {
             scene,
             sys,
             hvi,
             serial,
-            ranks2,
+            envelope,
         })
     })
     .clone()

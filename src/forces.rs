@@ -27,20 +27,22 @@ pub fn contact_forces(
 ) -> f64 {
     let cutsq = contact.cutoff_sq();
     let mut energy = 0.0;
-    for i in 0..pos.len() {
+    for (i, partners) in nl.rows() {
         let xi = pos[i];
         let mut fi = Vector3::zeros();
-        for &j in nl.partners(i) {
+        for &j in partners {
             let j = j as usize;
             let d = xi - pos[j];
             let rsq = d.x * d.x + d.y * d.y + d.z * d.z;
-            if rsq < cutsq {
-                let fpair = contact.force_over_r(rsq);
-                fi += d * fpair;
-                force[j] -= d * fpair;
-                if tally {
-                    energy += contact.energy_sq(rsq);
-                }
+            // Lattice neighbours sit at r_eq ± thermal noise, half of them just inside the
+            // cutoff: a branch here would mispredict half the time. So every listed pair is
+            // evaluated and those at or beyond the cutoff are multiplied by an exact zero.
+            let inside = rsq < cutsq;
+            let fpair = contact.force_over_r(rsq) * f64::from(u8::from(inside));
+            fi += d * fpair;
+            force[j] -= d * fpair;
+            if tally && inside {
+                energy += contact.energy_sq(rsq);
             }
         }
         force[i] += fi;
@@ -49,24 +51,61 @@ pub fn contact_forces(
 }
 
 /// Bond forces (stretched bonds only), added into `force`; the bond energy when `tally`.
+///
+/// The break check is fused into this loop: a bond with `rsq > defer_sq` (over-stretched,
+/// when breaking is on; `defer_sq = ∞` otherwise) is not applied but set aside in
+/// `deferred` as `(index, rsq)`, in bond order, for the break rule to decide; the caller
+/// applies the survivors with [`apply_bond`]. One pass over the bonds serves both stages.
 pub fn bond_forces(
     bond: &Bond,
     bonds: &[BondPair],
     pos: &[Vector3<f64>],
     force: &mut [Vector3<f64>],
     tally: bool,
+    defer_sq: f64,
+    deferred: &mut Vec<(u32, f64)>,
 ) -> f64 {
     let mut energy = 0.0;
-    for &b in bonds {
+    for (k, &b) in bonds.iter().enumerate() {
         let (d, rsq) = bond_rsq(pos, b);
-        if bond.is_stretched(rsq) {
-            let fbond = bond.force_over_r(rsq);
-            force[b.i as usize] += d * fbond;
-            force[b.j as usize] -= d * fbond;
-            if tally {
-                energy += bond.energy(rsq.sqrt());
-            }
+        if rsq > defer_sq {
+            deferred.push((k as u32, rsq));
+        } else {
+            // No branch on `r > r_eq` (bonds sit at r_eq ± noise, so it would mispredict
+            // half the time): a compressed bond gets the exact zero of `max(r − r_eq, 0)`.
+            energy += apply(bond, b, d, rsq, force, tally);
         }
     }
     energy
+}
+
+/// Apply one bond's force (zero unless stretched); its energy when `tally`.
+pub fn apply_bond(
+    bond: &Bond,
+    b: BondPair,
+    pos: &[Vector3<f64>],
+    force: &mut [Vector3<f64>],
+    tally: bool,
+) -> f64 {
+    let (d, rsq) = bond_rsq(pos, b);
+    apply(bond, b, d, rsq, force, tally)
+}
+
+#[inline]
+fn apply(
+    bond: &Bond,
+    b: BondPair,
+    d: Vector3<f64>,
+    rsq: f64,
+    force: &mut [Vector3<f64>],
+    tally: bool,
+) -> f64 {
+    let fbond = bond.force_over_r(rsq);
+    force[b.i as usize] += d * fbond;
+    force[b.j as usize] -= d * fbond;
+    if tally {
+        bond.energy(rsq.sqrt())
+    } else {
+        0.0
+    }
 }

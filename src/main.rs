@@ -83,7 +83,7 @@ enum Command {
         envelope: Option<PathBuf>,
         /// Bound at step n = max(FACTOR × running max of the envelope, n·u·X), u = 2^-53,
         /// X = B's largest coordinate (speed for |Δv|).
-        #[arg(long, default_value_t = 10.0)]
+        #[arg(long, default_value_t = 30.0)]
         factor: f64,
         /// Time step (τ) for the time axis [default: from the run folders].
         #[arg(long)]

@@ -4,9 +4,9 @@
 //!
 //! - forces at step 0, same positions: `|ΔF_i| ≤ 1e-13 · S_i`, `S_i` the sum of the
 //!   magnitudes of the terms that make up `F_i` (the scale of its rounding error);
-//! - positions and velocities: `max(10 × running max of the LAMMPS–LAMMPS envelope, n·u·X)`
+//! - positions and velocities: `max(30 × running max of the LAMMPS–LAMMPS envelope, n·u·X)`
 //!   at step n ([`hvi_dem::compare::Bound`]);
-//! - each energy term: `max(10 × running max of its envelope, (N + 8)·u·E)`, `E` the
+//! - each energy term: `max(30 × running max of its envelope, (N + 8)·u·E)`, `E` the
 //!   largest total of the run;
 //! - bond counts and the set of intact bonds: identical while the envelope is below 1e-6.
 //!
@@ -23,11 +23,14 @@ use hvi_dem::compare::{bounds, compare, first_exit, horizon, table, Bound, Point
 use hvi_dem::io::lammps::{deck, DeckOptions};
 use hvi_dem::scene::Scene;
 
-/// Envelope factor: hvi-dem sums every particle's forces in another order than LAMMPS,
-/// while 1 vs 2 ranks changes the order only for particles near the rank boundary, so
-/// hvi-dem's first-step differences are seeded on more particles; both then grow at the
-/// same (Lyapunov) rate. Measured ratio hvi-dem/envelope: ≤ 5.3 (impact), ≤ 2 (block6).
-const FACTOR: f64 = 10.0;
+/// Envelope factor. A 2-rank run differs from the serial one only in the summation order
+/// of the particles within a cutoff of the rank boundary — in `impact` a plane through
+/// the plate, about 1 particle in 12 — while hvi-dem sums every particle's forces in its
+/// own order. Its first-step differences are seeded on ~12 times as many particles; both
+/// then grow at the same rate. Measured ratio hvi-dem/envelope once the envelope is above
+/// the round-off floor (step ≥ 200): ≤ 9.6 (`impact`, early in the contact), ≤ 1.7
+/// (`block6`). 30 leaves a factor 3 of headroom over the largest.
+const FACTOR: f64 = 30.0;
 
 /// Positions agree to this for the broken-bond sets to be held identical.
 const HORIZON: f64 = 1e-6;

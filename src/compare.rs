@@ -107,7 +107,7 @@ fn frame_difference(a: &Frame, b: &Frame, oa: &str, ob: &str) -> Result<Point, E
             .position(|(x, y)| x != y)
             .unwrap_or(a.ids.len().min(b.ids.len()));
         return Err(Error::Input(format!(
-            "step {}: {oa} has {} atoms, {ob} has {}, differing from the {}-th id on; compare runs of the same scene",
+            "step {}: {oa} has {} atoms, {ob} has {}, their ids differ from row {} on; compare runs of the same scene",
             a.step,
             a.ids.len(),
             b.ids.len(),

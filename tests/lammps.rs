@@ -155,6 +155,16 @@ fn cross_check(name: &str) -> String {
     }
     let [(fw, fmax), (fw_last, fmax_last)] = forces;
 
+    // The same dump schedule: every multiple of dump_every, 0 included.
+    let steps = |run: &hvi_dem::compare::Run| run.frames.iter().map(|f| f.step).collect::<Vec<_>>();
+    if steps(&r.hvi.run) != steps(&r.serial.run) {
+        failures.push(format!(
+            "dump steps differ: hvi-dem {:?}…, LAMMPS {:?}…",
+            &steps(&r.hvi.run)[..3.min(r.hvi.run.frames.len())],
+            &steps(&r.serial.run)[..3.min(r.serial.run.frames.len())]
+        ));
+    }
+
     // Positions and velocities at every dump step.
     let err = compare(&r.hvi.run, &r.serial.run).unwrap();
     let env = compare(&r.serial.run, &r.envelope.run).unwrap();

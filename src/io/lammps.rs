@@ -441,6 +441,58 @@ mod tests {
 
     const DATA: &str = "title\n\n2 atoms\n1 atom types\n1 bonds\n1 bond types\n\n-5 5 xlo xhi\n-5 5 ylo yhi\n-5 5 zlo zhi\n\nMasses\n\n1 1\n\nAtoms # bond\n\n2 1 1 1.5 0 0\n1 1 1 0.25 0 0\n\nVelocities\n\n1 0.5 0 0\n2 -0.5 0 1e-3\n\nBonds\n\n1 1 2 1\n";
 
+    fn scene(kappa: f64, bonds: &str, breaking: &str) -> Scene {
+        let text = format!(
+            "name = \"t\"\n[material]\nkappa = {kappa}\n{breaking}\n[run]\ndt = 0.001\nsteps = 7\nthermo_every = 3\ndump_every = 2\n[[body]]\nname = \"p\"\nshape = {{ kind = \"points\", positions = [[0.0, 0.0, 0.0], [1.2, 0.1, -1e-7]], velocities = [[0.1, 0.0, 0.0], [-0.3, 1e-20, 0.0]]{bonds} }}\n"
+        );
+        Scene::from_toml(&text, "t").unwrap()
+    }
+
+    #[test]
+    fn deck_holds_only_what_the_scene_needs() {
+        let cases = [
+            (scene(0.0, "", ""), false, false),
+            (scene(100.0, ", bonds = [[1, 0]]", ""), true, false),
+            (
+                scene(100.0, ", bonds = [[1, 0]]", "[breaking]\nr_cut = 1.5"),
+                true,
+                true,
+            ),
+            (scene(100.0, "", "[breaking]\nr_cut = 1.5"), false, false),
+        ];
+        for (s, bonded, breaking) in cases {
+            let d = deck(&s, &s.build().unwrap(), DeckOptions::default()).unwrap();
+            let has = |t: &str| d.input.contains(t);
+            assert_eq!(has("bond_style lepton"), bonded, "{}", d.input);
+            assert_eq!(has("special_bonds"), bonded);
+            assert!(!has("\nBonds\n"));
+            assert_eq!(d.data.contains("\nBonds\n"), bonded);
+            assert_eq!(has("bond/break 1 1 1.5"), breaking);
+            assert_eq!(has("f_BRK"), breaking);
+            assert!(has("\ntimestep 0.001\n") && has("\nthermo 3\n") && has("\nrun 7\n"));
+            assert!(has(
+                "dump D all custom 2 dump.lammpstrj id type x y z vx vy vz\n"
+            ));
+        }
+    }
+
+    #[test]
+    fn data_file_round_trips_the_state_bit_for_bit() {
+        let s = scene(100.0, ", bonds = [[1, 0]]", "");
+        let sys = s.build().unwrap();
+        let d = deck(&s, &sys, DeckOptions::default()).unwrap();
+        // the owner (first-named) is kept: the bond [1, 0] is written as "1 1 2 1"
+        assert!(d.data.contains("\n1 1 2 1\n"), "{}", d.data);
+        let back = parse_data(&d.data, "d", 1.0).unwrap();
+        for (p, q) in back.offsets.iter().zip(&sys.pos) {
+            assert_eq!(p.map(f64::to_bits), [q.x, q.y, q.z].map(f64::to_bits));
+        }
+        for (p, q) in back.velocities.unwrap().iter().zip(&sys.vel) {
+            assert_eq!(p.map(f64::to_bits), [q.x, q.y, q.z].map(f64::to_bits));
+        }
+        assert_eq!(back.bonds, vec![[1, 0]]);
+    }
+
     #[test]
     fn data_file_reads_in_id_order_with_bond_owner_first() {
         let s = parse_data(DATA, "d", 1.0).unwrap();

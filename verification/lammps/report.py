@@ -123,7 +123,8 @@ def main():
         "hvi-dem against LAMMPS serial (red), LAMMPS serial against its envelope run (blue),",
         "and the bound `max(30 × running max of the envelope, n·u·X)` (dashed); the dotted",
         "line is the 1e-6 σ horizon. docs/lammps.md derives the bound. `impact-long` is the",
-        "impact scene run for 8000 steps to reach the horizon (not part of the test).",
+        "impact scene run for 8000 steps to reach the horizon, and `default` the embedded",
+        "default scene (16,736 particles, 3000 steps); neither is part of the test.",
         "",
         "| scene | hvi-dem–LAMMPS max \\|Δx\\| / \\|Δv\\| | LAMMPS–LAMMPS max \\|Δx\\| / \\|Δv\\| "
         "| horizon hvi-dem–LAMMPS | horizon LAMMPS–LAMMPS | broken: hvi-dem / LAMMPS / envelope |",

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Regenerates verification/lammps/: for every canonical scene (and a longer impact run
-# that reaches the divergence horizon) it writes the deck, runs LAMMPS serially and for
+# Regenerates verification/lammps/: for every canonical scene (plus a longer impact run
+# that reaches the divergence horizon, and the default scene) it writes the deck, runs LAMMPS serially and for
 # the envelope (2 MPI ranks; 2 OpenMP threads for chain3), runs hvi-dem, compares them
 # with `hvi-dem compare`, and plots error against simulated time.
 #
@@ -36,7 +36,7 @@ if [[ ! -x $plot/bin/python ]] || ! "$plot/bin/python" -c "import matplotlib" 2>
 fi
 
 rm -rf "$work" && mkdir -p "$work"
-scenes=(headon bonded-pair bond-break chain3 block6 impact impact-long)
+scenes=(headon bonded-pair bond-break chain3 block6 impact impact-long default)
 for s in "${scenes[@]}"; do
   d=$work/$s
   mkdir -p "$d"
@@ -45,6 +45,8 @@ for s in "${scenes[@]}"; do
     sed -e 's/^name = "impact"/name = "impact-long"/' -e 's/^steps = 1000/steps = 8000/' \
         -e 's/^thermo_every = 50/thermo_every = 100/' -e 's/^dump_every = 50/dump_every = 100/' \
         lammps-inputs/impact/scene.toml > "$d/scene.toml"
+  elif [[ $s == default ]]; then
+    cp scenes/default.toml "$d/scene.toml"   # the embedded default scene, 16,736 particles
   else
     cp "lammps-inputs/$s/scene.toml" "$d/scene.toml"
   fi

@@ -2,8 +2,6 @@
 //! serially and on 2 MPI ranks, reading its dumps and thermo, and running hvi-dem on the
 //! same scene in-process with the same output schedule.
 
-#![allow(dead_code)]
-
 use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -354,7 +352,8 @@ pub struct HviRun {
     pub thermo: Vec<Ledger>,
     /// Steps at which bonds broke, with how many.
     pub breaks: Vec<(u64, usize)>,
-    /// Shortest and longest bond length seen over the run (σ), when the scene has bonds.
+    /// Shortest and longest bond length seen over the run (σ), tracked every step for
+    /// scenes of fewer than 10 particles (at step 0 only otherwise).
     pub bond_range: (f64, f64),
 }
 
@@ -399,7 +398,7 @@ pub fn run_hvi(scene: &Scene) -> HviRun {
         if n > 0 {
             breaks.push((step, n));
         }
-        if steps <= 10_000 && e.sys.len() < 10 {
+        if e.sys.len() < 10 {
             range(&e, &mut bond_range);
         }
         if tally {

@@ -54,6 +54,27 @@ enum Command {
         #[arg(long)]
         force_dt: bool,
     },
+    /// Fragments and debris cloud of a finished run folder (rewrites its analysis files).
+    Analyze {
+        /// Run folder written by `hvi-dem run`.
+        dir: PathBuf,
+    },
+    /// Run a parameter sweep (resumable; points in parallel) and write OUT/table.csv.
+    Sweep {
+        /// Sweep file (TOML).
+        sweep: PathBuf,
+        /// Output folder [default: out/sweeps/NAME].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Fit ε, κ, r_cut to target observables of a reference impact (bounded runs).
+    Calibrate {
+        /// Calibration file (TOML).
+        spec: PathBuf,
+        /// Output folder [default: out/calibrations/NAME].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Print a scene to edit.
     Scene {
         /// The embedded default scene.
@@ -135,12 +156,66 @@ fn dispatch(command: Command) -> Result<(), Error> {
                 s.last.relative_error(&s.initial),
                 s.max_relative_ledger_error
             );
+            if let Some(u) = &s.units {
+                say!("{}", u.describe());
+            }
+            if let Some(a) = &s.analysis {
+                say!("{}", a.describe());
+            }
             say!(
                 "wall time {:.2} s, {:.3e} atom-steps/s; output in {}",
                 s.wall_seconds,
                 s.atom_steps_per_second,
                 out.display()
             );
+            Ok(())
+        }
+        Command::Analyze { dir } => {
+            let (scene, snap) = hvi_dem::analysis::read_run(&dir)?;
+            let a = hvi_dem::analysis::analyze(&scene, &snap, snap.step as f64 * scene.run.dt)?;
+            a.write(&dir, &snap)?;
+            if let Some(u) = scene.units()? {
+                say!("{}", u.describe());
+            }
+            say!("{}", a.describe());
+            Ok(())
+        }
+        Command::Sweep { sweep, out } => {
+            let (spec, base) = hvi_dem::sweep::SweepSpec::load(&sweep)?;
+            let out = out.unwrap_or_else(|| Path::new("out/sweeps").join(&spec.name));
+            let started = std::time::Instant::now();
+            let outcomes = hvi_dem::sweep::sweep(&spec, &base, &out)?;
+            say!("{}", hvi_dem::sweep::TABLE_HEADER);
+            for o in &outcomes {
+                say!("{}", hvi_dem::sweep::row(o));
+            }
+            say!(
+                "{} points ({} resumed) in {:.1} s; table in {}",
+                outcomes.len(),
+                outcomes.iter().filter(|o| o.resumed).count(),
+                started.elapsed().as_secs_f64(),
+                out.join("table.csv").display()
+            );
+            Ok(())
+        }
+        Command::Calibrate { spec, out } => {
+            let (spec, base) = hvi_dem::calibrate::CalibrationSpec::load(&spec)?;
+            let out = out.unwrap_or_else(|| Path::new("out/calibrations").join(&spec.name));
+            let evals = hvi_dem::calibrate::calibrate(&spec, &base, &out)?;
+            let best = hvi_dem::calibrate::best(&evals);
+            say!(
+                "{} runs; best misfit Σ((obs − target)/target)² = {:.4e}",
+                evals.len(),
+                best.misfit
+            );
+            for (k, v) in &best.params {
+                say!("  {k} = {v:.6}");
+            }
+            for (k, t) in &spec.target {
+                let o = best.observed[k];
+                say!("  {k}: {o:.4} (target {t}, {:+.2}%)", 100.0 * (o - t) / t);
+            }
+            say!("table in {}", out.join("calibration.csv").display());
             Ok(())
         }
         Command::Scene { default } => {

@@ -1,0 +1,245 @@
+//! The study's pipeline end to end on small impacts: physical units, run-folder analysis,
+//! sweeps (and their resumption).
+
+use std::path::PathBuf;
+
+use hvi_dem::analysis::{analyze, read_run};
+use hvi_dem::run::{run, RunOptions};
+use hvi_dem::scene::Scene;
+use hvi_dem::sweep::{sweep, SweepSpec};
+
+const SMALL: &str = r#"
+name = "small"
+seed = 7
+[breaking]
+r_cut = 1.5
+[run]
+dt = 0.002
+steps = 600
+[units]
+projectile_diameter = 5.0
+[[body]]
+name = "plate"
+shape = { kind = "disc", diameter = 15.0, layers = 2 }
+[[body]]
+name = "projectile"
+shape = { kind = "sphere", diameter = 5.0 }
+center = [0.0, 0.0, 5.0]
+velocity_km_s = [0.0, 0.0, -6.5]
+temperature = 0.0001
+"#;
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hvi-dem-study-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn quiet() -> RunOptions {
+    RunOptions {
+        overwrite: true,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn speeds_in_km_s_are_mach_matched() {
+    let s = Scene::from_toml(SMALL, "small").unwrap();
+    // U = 6.42 / sqrt(72) km/s per σ/τ.
+    let v = s.bodies[1].velocity[2];
+    assert!((v + 6.5 / (6.42 / 72f64.sqrt())).abs() < 1e-12, "v = {v}");
+    let u = s.units().unwrap().unwrap();
+    // D = 5 spacings of 2^(1/6) σ is 5 mm.
+    assert!((u.length_mm * 5.0 * 2f64.powf(1.0 / 6.0) - 5.0).abs() < 1e-12);
+    let no_units = SMALL.replace("[units]\nprojectile_diameter = 5.0\n", "");
+    let e = Scene::from_toml(&no_units, "x").unwrap_err();
+    assert!(
+        e.to_string().contains("velocity_km_s") && e.exit_code() == 2,
+        "{e}"
+    );
+    let both = SMALL.replace(
+        "velocity_km_s = [0.0, 0.0, -6.5]",
+        "velocity_km_s = [0.0, 0.0, -6.5]\nvelocity = [0.0, 0.0, -1.0]",
+    );
+    let e = Scene::from_toml(&both, "x").unwrap_err();
+    assert!(e.to_string().contains("not both"), "{e}");
+}
+
+#[test]
+fn run_folder_analysis_matches_the_end_of_run_analysis() {
+    let s = Scene::from_toml(SMALL, "small").unwrap();
+    let out = tmp("run");
+    let summary = run(&s, &out, &quiet()).unwrap();
+    let at_end = summary.analysis.expect("an impact scene is analysed");
+    assert!(summary.units.is_some());
+    for f in [
+        "analysis.json",
+        "fragments.tsv",
+        "cloud.png",
+        "final.lammpstrj",
+        "bonds.tsv",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let png = std::fs::read(out.join("cloud.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let (scene, snap) = read_run(&out).unwrap();
+    assert_eq!(snap.bonds.len(), summary.bonds_final);
+    let again = analyze(&scene, &snap, snap.step as f64 * scene.run.dt).unwrap();
+    assert_eq!(
+        serde_json::to_string(&again).unwrap(),
+        serde_json::to_string(&at_end).unwrap()
+    );
+    // The projectile went through the plate: there is a cloud, moving away from it.
+    let c = at_end.cloud.expect("a cloud behind the plate");
+    assert!(c.v_a_over_v0 > 0.2 && c.v_a_over_v0 < 1.5, "{c:?}");
+    assert!(at_end.physical.unwrap().v0_km_s - 6.5 < 1e-9);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn analyze_refuses_a_folder_without_final_state() {
+    let out = tmp("empty");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(
+        out.join("scene.toml"),
+        Scene::from_toml(SMALL, "s").unwrap().to_toml(),
+    )
+    .unwrap();
+    let e = read_run(&out).unwrap_err();
+    assert!(
+        e.to_string().contains("final.lammpstrj") && e.exit_code() == 2,
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn sweep_runs_points_in_parallel_and_resumes() {
+    let dir = tmp("sweep");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("base.toml"), SMALL).unwrap();
+    std::fs::write(
+        dir.join("s.toml"),
+        "name = 's'\nbase = 'base.toml'\nthreads = 2\n[grid]\nt_over_d = [0.2, 0.4]\nkappa = [100.0]\n",
+    )
+    .unwrap();
+    let (spec, base) = SweepSpec::load(&dir.join("s.toml")).unwrap();
+    let out = dir.join("out");
+    let first = sweep(&spec, &base, &out).unwrap();
+    assert_eq!(first.len(), 2);
+    assert!(first.iter().all(|o| !o.resumed));
+    // t/D = round(0.2·5)/5 and round(0.4·5)/5.
+    assert!((first[0].analysis.t_over_d - 0.2).abs() < 1e-12);
+    assert!((first[1].analysis.t_over_d - 0.4).abs() < 1e-12);
+    let table = std::fs::read_to_string(out.join("table.csv")).unwrap();
+    assert_eq!(table.lines().count(), 3);
+    // Interrupt: remove one point's folder; only that one reruns.
+    std::fs::remove_dir_all(out.join("points/p0001")).unwrap();
+    let second = sweep(&spec, &base, &out).unwrap();
+    assert!(second[0].resumed && !second[1].resumed);
+    assert_eq!(
+        std::fs::read_to_string(out.join("table.csv"))
+            .unwrap()
+            .lines()
+            .nth(1),
+        table.lines().nth(1)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn calibration_recovers_parameters_whose_observables_it_is_given() {
+    use hvi_dem::calibrate::{best, calibrate, CalibrationSpec};
+    use hvi_dem::sweep::{point_scene, Point};
+    let dir = tmp("calib");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("base.toml"), SMALL).unwrap();
+    // The cube's centre is κ = sqrt(50·200) = 100, r_cut = 1.4: run it, then ask the
+    // calibration to reproduce its observables.
+    let s = point_scene(
+        &Scene::from_toml(SMALL, "s").unwrap(),
+        &Point {
+            kappa: Some(100.0),
+            r_cut: Some(1.4),
+            ..Default::default()
+        },
+        "truth",
+    )
+    .unwrap();
+    let truth = run(&s, &dir.join("truth"), &quiet())
+        .unwrap()
+        .analysis
+        .unwrap();
+    let c = truth.cloud.unwrap();
+    std::fs::write(
+        dir.join("c.toml"),
+        format!(
+            "name = 'c'\nbase = 'base.toml'\nthreads = 2\nmax_runs = 5\n[target]\nv_a_over_v0 = {}\nratio = {}\n[bounds]\nkappa = [50.0, 200.0]\nr_cut = [1.3, 1.5]\n",
+            c.v_a_over_v0, c.ratio
+        ),
+    )
+    .unwrap();
+    let (spec, base) = CalibrationSpec::load(&dir.join("c.toml")).unwrap();
+    let evals = calibrate(&spec, &base, &dir.join("out")).unwrap();
+    assert_eq!(evals.len(), 5, "the budget is spent, not exceeded");
+    let b = best(&evals);
+    assert!(b.misfit < 1e-20, "misfit {}", b.misfit);
+    assert!((b.params["kappa"] - 100.0).abs() < 1e-9 && (b.params["r_cut"] - 1.4).abs() < 1e-12);
+    let csv = std::fs::read_to_string(dir.join("out/calibration.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 6);
+    let bad = "name = 'c'\nmax_runs = 5\n[target]\nspeed = 1.0\n[bounds]\nkappa = [1.0, 2.0]\n";
+    std::fs::write(dir.join("bad.toml"), bad).unwrap();
+    let e = CalibrationSpec::load(&dir.join("bad.toml")).unwrap_err();
+    assert!(
+        e.to_string().contains("target.speed") && e.exit_code() == 2,
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Each example scene, cut to a quarter of its steps: it runs without blow-up, keeps its
+/// ledger, and the analysis finds the right projectile and plate.
+fn run_example(name: &str) -> hvi_dem::analysis::Analysis {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{name}.toml"));
+    let mut s = Scene::load(&path).unwrap();
+    s.run.steps = Some(s.steps() / 4);
+    let out = tmp(name);
+    let summary = run(&s, &out, &quiet()).unwrap();
+    assert!(
+        summary.max_relative_ledger_error < 1e-2,
+        "{name}: ledger error {}",
+        summary.max_relative_ledger_error
+    );
+    let _ = std::fs::remove_dir_all(&out);
+    summary.analysis.expect("an impact is analysed")
+}
+
+#[test]
+fn cylinder_example_strikes_face_on() {
+    let a = run_example("cylinder");
+    assert!((a.t_over_d - 5.0 / 13.0).abs() < 1e-12);
+    assert!(a.projectile.particles > 1000 && a.projectile.count >= 1);
+}
+
+#[test]
+fn oblique_example_flies_30_degrees_off_the_normal() {
+    let a = run_example("oblique");
+    let n = a.impact.axis;
+    let angle = (-n[2]).acos().to_degrees();
+    assert!((angle - 30.0).abs() < 0.01, "angle {angle}");
+    assert_eq!(a.impact.normal, [0.0, 0.0, -1.0]);
+    assert!((a.physical.unwrap().v0_km_s - 6.5).abs() < 1e-3);
+}
+
+#[test]
+fn whipple_example_strikes_the_bumper_first() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/whipple.toml");
+    let s = Scene::load(&path).unwrap();
+    let a = run_example("whipple");
+    assert_eq!(s.bodies[a.impact.plate].name, "bumper");
+    assert!((a.t_over_d - 2.0 / 13.0).abs() < 1e-12);
+    // The intact rear wall is not cloud: the cloud is far smaller than the wall.
+    let wall = s.bodies[1].shape.sites(s.material.r_eq()).offsets.len();
+    assert!(a.cloud.map_or(0, |c| c.particles) < wall / 2);
+}

@@ -21,6 +21,7 @@ pub mod analysis;
 pub mod build;
 pub mod calibrate;
 pub mod checkpoint;
+pub mod compare;
 pub mod error;
 pub mod forces;
 pub mod integrate;

@@ -1,5 +1,5 @@
-//! Fuzzing the readers with proptest: the scene loader, the LAMMPS dump reader and the
-//! checkpoint reader take arbitrary bytes, mutated valid files and grammar-built hostile
+//! Fuzzing the readers with proptest: the scene loader, the LAMMPS dump and data-file
+//! readers and the checkpoint reader take arbitrary bytes, mutated valid files and grammar-built hostile
 //! files, and must answer each with a value or an error, never a panic. Case counts are fixed so the whole file
 //! runs in seconds; `PROPTEST_CASES` raises them for a longer campaign.
 
@@ -12,6 +12,7 @@ use proptest::sample::select;
 use hvi_dem::checkpoint::{fnv1a, Checkpoint, VERSION};
 use hvi_dem::integrate::Engine;
 use hvi_dem::io::dump::{read_frames, write_frame};
+use hvi_dem::io::lammps::{parse_data, read_data};
 use hvi_dem::scene::Scene;
 use hvi_dem::system::System;
 
@@ -284,6 +285,21 @@ proptest! {
     }
 
     #[test]
+    fn data_reader_survives_arbitrary_text(bytes in prop::collection::vec(any::<u8>(), 0..2048)) {
+        let _ = parse_data(&String::from_utf8_lossy(&bytes), "fuzz", 1.0);
+    }
+
+    #[test]
+    fn data_reader_survives_mutated_data_files(e in edits()) {
+        let b = mutate(DATA, &e);
+        if let Ok(sites) = parse_data(&String::from_utf8_lossy(&b), "fuzz", 1.0) {
+            let n = sites.offsets.len() as u32;
+            prop_assert!(sites.bonds.iter().all(|&[i, j]| i < n && j < n && i != j));
+            prop_assert_eq!(sites.velocities.map(|v| v.len()), Some(n as usize));
+        }
+    }
+
+    #[test]
     fn checkpoint_reader_refuses_damaged_files(cut in 0.0..1.0f64, flips in prop::collection::vec((0.0..1.0f64, 1u8..=255), 0..4)) {
         let mut b = checkpoint_bytes();
         for (at, x) in &flips {
@@ -337,4 +353,28 @@ fn checkpoint_bytes() -> Vec<u8> {
             b
         })
         .clone()
+}
+
+/// A LAMMPS data file of two bonded atoms, as the deck writer writes them.
+const DATA: &str = "hvi-dem data\n\n2 atoms\n1 atom types\n1 bonds\n1 bond types\n\n-5 5 xlo xhi\n-5 5 ylo yhi\n-5 5 zlo zhi\n\nMasses\n\n1 1\n\nAtoms # bond\n\n1 1 1 0.25 0 0\n2 1 1 1.5 0 0\n\nVelocities\n\n1 0.5 0 0\n2 -0.5 0 1e-3\n\nBonds\n\n1 1 1 2\n";
+
+/// `bytes` in a file of this process named after `tag` (each test its own file).
+fn temp_file(tag: &str, bytes: &[u8]) -> std::path::PathBuf {
+    let p = std::env::temp_dir().join(format!("hvi-fuzz-{tag}-{}.data", std::process::id()));
+    std::fs::write(&p, bytes).unwrap();
+    p
+}
+
+proptest! {
+    // Through the file: UTF-8 and size handling. Files are slow here, so fewer cases.
+    #![proptest_config(config(500))]
+
+    #[test]
+    fn data_files_of_arbitrary_bytes_are_refused_or_read(bytes in prop::collection::vec(any::<u8>(), 0..1024)) {
+        let r = read_data(&temp_file("data-bytes", &bytes), 1.0);
+        if std::str::from_utf8(&bytes).is_err() {
+            let e = r.unwrap_err().to_string();
+            prop_assert!(e.contains("cannot read the LAMMPS data file"), "{}", e);
+        }
+    }
 }

@@ -2,7 +2,7 @@
 //! incomplete summary; `resume` then finishes it with exactly the bytes of a run that was
 //! never interrupted.
 
-mod common;
+mod folders;
 
 use std::fs;
 use std::path::Path;
@@ -10,7 +10,7 @@ use std::process::{Child, Command, Stdio};
 use std::thread::sleep;
 use std::time::{Duration, Instant};
 
-use common::*;
+use folders::*;
 
 /// True once process `pid` catches SIGHUP, SIGINT and SIGTERM (its `SigCgt` mask in
 /// /proc has bits 0, 1 and 14): the run's handlers are in place.
@@ -75,7 +75,7 @@ fn stopped(child: Child, out: &Path) -> u64 {
 fn sigint_sigterm_sighup_then_resume_gives_the_uninterrupted_bytes() {
     let dir = scratch("interrupt");
     let path = scene_path("tiny_impact_long.toml");
-    let scene = common::scene("tiny_impact_long.toml");
+    let scene = folders::scene("tiny_impact_long.toml");
     reference(&scene, &dir.join("full"));
     let out = dir.join("run");
     let spawn = |args: &[&std::ffi::OsStr]| {

@@ -2,11 +2,11 @@
 //! never stopped; damaged checkpoints are refused with their reason and an older good
 //! one is used.
 
-mod common;
+mod folders;
 
 use std::fs;
 
-use common::*;
+use folders::*;
 use hvi_dem::checkpoint;
 use hvi_dem::run::{resume, run, RunOptions};
 
@@ -122,6 +122,16 @@ fn resume_and_rerun_say_what_is_there() {
     assert!(
         msg.contains("the run there is finished") && msg.ends_with("nothing to resume"),
         "{msg}"
+    );
+    let o = std::process::Command::new(BIN)
+        .arg("resume")
+        .arg(&done)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr),
+        format!("error: {msg}\n")
     );
     let msg = resume(&dir.join("nowhere"), &RunOptions::default())
         .unwrap_err()

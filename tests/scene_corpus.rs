@@ -36,7 +36,14 @@ fn corpus(kind: &str) -> Vec<PathBuf> {
 }
 
 /// The message a bad file must fail with, and the line it names (where the comment is).
+/// `{dir}` in it stands for the folder of the file.
 fn expectation(p: &Path) -> (String, Option<usize>) {
+    let (e, line) = written_expectation(p);
+    let dir = p.parent().unwrap().display().to_string();
+    (e.replace("{dir}", &dir), line)
+}
+
+fn written_expectation(p: &Path) -> (String, Option<usize>) {
     let name = p.file_name().unwrap().to_str().unwrap();
     if let Some(&(_, msg, line)) = UNCOMMENTED.iter().find(|u| u.0 == name) {
         return (msg.to_string(), line);

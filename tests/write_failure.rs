@@ -5,19 +5,19 @@
 //! that never failed. (`/dev/full` itself is exercised in `io::atomic`'s unit tests, an
 //! unwritable `--out` in tests/scene_corpus.rs.)
 
-mod common;
+mod folders;
 
 use std::fs;
 use std::process::Command;
 
-use common::*;
+use folders::*;
 use hvi_dem::checkpoint;
 
 #[test]
 fn a_failed_write_keeps_the_last_checkpoint_and_resume_recovers() {
     let dir = scratch("write-failure");
     let path = scene_path("tiny_impact_long.toml");
-    let scene = common::scene("tiny_impact_long.toml");
+    let scene = folders::scene("tiny_impact_long.toml");
     reference(&scene, &dir.join("full"));
     let dump_len = fs::metadata(dir.join("full/dump.lammpstrj")).unwrap().len();
     let out = dir.join("run");
@@ -61,7 +61,7 @@ fn a_failed_write_keeps_the_last_checkpoint_and_resume_recovers() {
 fn a_checkpoint_that_cannot_be_written_stops_the_run_and_keeps_the_one_before() {
     let dir = scratch("checkpoint-failure");
     let path = scene_path("tiny_impact_long.toml");
-    let scene = common::scene("tiny_impact_long.toml");
+    let scene = folders::scene("tiny_impact_long.toml");
     reference(&scene, &dir.join("full"));
     let out = dir.join("run");
     let staging = partial(&out);

@@ -2,6 +2,7 @@
 
 pub mod atomic;
 pub mod dump;
+pub mod lammps;
 pub mod thermo;
 
 /// A float as the shortest text that reads back to the same `f64`: plain decimals for

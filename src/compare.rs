@@ -320,14 +320,7 @@ pub fn plot_png(path: &Path, series: &[Series]) -> Result<(i32, i32), Error> {
             put(pts[0].0 as i64, pts[0].1 as i64, *c, &mut img);
         }
     }
-    let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w as u32, h as u32);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    let io = |e: png::EncodingError| Error::Run(format!("{}: {e}", path.display()));
-    let mut writer = enc.write_header().map_err(io)?;
-    writer.write_image_data(&img).map_err(io)?;
-    writer.finish().map_err(io)?;
+    crate::analysis::picture::write_png(path, w, h, &img)?;
     Ok((d0, d1))
 }
 

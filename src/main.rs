@@ -405,7 +405,7 @@ fn compare_runs(
     if let Some(dir) = out {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
         let p = dir.join("compare.tsv");
-        std::fs::write(&p, &table).map_err(|e| Error::io(&p, e))?;
+        hvi_dem::io::atomic::write(&p, table.as_bytes())?;
         let series = |f: fn(&compare::Point) -> f64, pts: &[compare::Point]| -> Vec<(u64, f64)> {
             pts.iter().map(|p| (p.step, f(p))).collect()
         };

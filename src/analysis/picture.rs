@@ -116,6 +116,7 @@ pub fn write_png(path: &Path, w: usize, h: usize, rgb: &[u8]) -> Result<(), Erro
         enc.set_depth(png::BitDepth::Eight);
         let mut wr = enc.write_header().map_err(err)?;
         wr.write_image_data(rgb).map_err(err)?;
+        wr.finish().map_err(err)?;
     }
     crate::io::atomic::write(path, &bytes)
 }

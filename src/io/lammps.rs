@@ -62,8 +62,7 @@ pub fn write_deck(dir: &Path, deck: &Deck) -> Result<(), Error> {
         ))
     })?;
     for (name, text) in [("in.lammps", &deck.input), ("data.lammps", &deck.data)] {
-        let p = dir.join(name);
-        std::fs::write(&p, text).map_err(|e| Error::io(&p, e))?;
+        crate::io::atomic::write(&dir.join(name), text.as_bytes())?;
     }
     Ok(())
 }

@@ -148,6 +148,15 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
     let started = Instant::now();
     let (staging, out) = locate(dir)?;
     let (path, ck) = checkpoint::latest(&staging)?;
+    // Temporaries a killed run left half-written are of no use.
+    for d in [staging.clone(), checkpoint::folder(&staging)] {
+        for e in fs::read_dir(&d).into_iter().flatten().flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') && name.ends_with(".tmp") && e.path().is_file() {
+                let _ = fs::remove_file(e.path());
+            }
+        }
+    }
     for newer in checkpoint::list(&staging).into_iter().filter(|p| p > &path) {
         let mut refused = newer.clone().into_os_string();
         refused.push(".refused");

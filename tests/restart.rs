@@ -62,7 +62,15 @@ fn a_damaged_newest_checkpoint_falls_back_to_the_older_one() {
     let mid = bytes.len() / 2;
     bytes[mid] ^= 0x10;
     fs::write(&newest, bytes).unwrap();
+    // What a kill during a write leaves: a half-written temporary.
+    let torn = hvi_dem::io::atomic::temporary(&staging.join("summary.json"));
+    fs::write(&torn, "{ \"scene\": ").unwrap();
     resume(&out, &RunOptions::default()).unwrap();
+    assert!(fs::read_dir(&out).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .ends_with(".tmp")));
     assert_same_output(&dir.join("full"), &out);
     fs::remove_dir_all(&dir).unwrap();
 }

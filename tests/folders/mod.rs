@@ -1,4 +1,4 @@
-//! Helpers shared by the run-folder tests.
+//! What the run-folder tests share: scratch folders, reference runs, output comparison.
 
 use std::fs;
 use std::path::{Path, PathBuf};

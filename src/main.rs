@@ -9,7 +9,7 @@ use clap::{Parser, Subcommand};
 use hvi_dem::error::Error;
 use hvi_dem::run::{run, RunOptions};
 use hvi_dem::scene::{Scene, DEFAULT_SCENE};
-use hvi_dem::stability::{fastest_relative_speed, stability};
+use hvi_dem::stability::{effective_relative_speed, stability};
 
 #[derive(Parser)]
 #[command(
@@ -108,7 +108,10 @@ fn dispatch(command: Command) -> Result<(), Error> {
         Command::Check { scene } => {
             let scene = Scene::load(&scene)?;
             let sys = scene.build()?;
-            let st = stability(&scene.material, fastest_relative_speed(&sys.vel));
+            let st = stability(
+                &scene.material,
+                effective_relative_speed(&scene.material, &sys),
+            );
             let dt = scene.run.dt;
             println!(
                 "scene {}: {} particles, {} bonds, {} bodies",

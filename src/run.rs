@@ -17,7 +17,7 @@ use crate::integrate::Engine;
 use crate::io::{dump, thermo};
 use crate::ledger::Ledger;
 use crate::scene::Scene;
-use crate::stability::{fastest_relative_speed, stability, Stability};
+use crate::stability::{effective_relative_speed, stability, Stability};
 
 /// How a run is carried out, beyond the scene.
 #[derive(Debug, Clone, Default)]
@@ -55,7 +55,10 @@ pub struct Summary {
 /// anything is written.
 pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Error> {
     let sys = scene.build()?;
-    let stab = stability(&scene.material, fastest_relative_speed(&sys.vel));
+    let stab = stability(
+        &scene.material,
+        effective_relative_speed(&scene.material, &sys),
+    );
     let dt = scene.run.dt;
     if dt > stab.dt_hard && !opts.force_dt {
         return Err(Error::field(

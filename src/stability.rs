@@ -10,7 +10,9 @@
 
 use serde::Serialize;
 
-use crate::model::Material;
+use crate::model::{bond_rsq, Material};
+use crate::neighbor::NeighborList;
+use crate::system::System;
 
 /// The dt bounds of a scene (τ), and the numbers behind them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -73,6 +75,33 @@ pub fn fastest_relative_speed(vel: &[nalgebra::Vector3<f64>]) -> f64 {
     vel.iter().map(|v| (v - far).norm()).fold(0.0, f64::max)
 }
 
+/// The relative speed that sets the stiffest contact of `sys`: the fastest relative
+/// speed among its velocities, raised by the largest potential energy a pair holds at the
+/// start — a pair that starts compressed (or with a stretched bond) reaches a closer
+/// approach than its speed alone allows. Energy balance for the head-on pair,
+/// `½ μ v² = ½ μ v_rel² + φ_c,max + φ_b,max` with `μ = m/2`, gives
+/// `v = sqrt(v_rel² + 4 (φ_c,max + φ_b,max) / m)`.
+pub fn effective_relative_speed(material: &Material, sys: &System) -> f64 {
+    let v_rel = fastest_relative_speed(&sys.vel);
+    let contact = material.contact();
+    let mut nl = NeighborList::new(contact.cutoff(), 0.0);
+    nl.build(&sys.pos);
+    let mut contact_max: f64 = 0.0;
+    for i in 0..sys.len() {
+        for &j in nl.partners(i) {
+            let r = (sys.pos[i] - sys.pos[j as usize]).norm();
+            contact_max = contact_max.max(contact.energy(r));
+        }
+    }
+    let bond = material.bond();
+    let bond_max = sys
+        .bonds
+        .iter()
+        .map(|&b| bond.energy(bond_rsq(&sys.pos, b).1.sqrt()))
+        .fold(0.0, f64::max);
+    (v_rel * v_rel + 4.0 * (contact_max + bond_max) / material.mass).sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -107,5 +136,24 @@ mod tests {
         assert!((fastest_relative_speed(&v) - 7.0).abs() < 1e-12);
         let pair = [Vector3::new(3.0, 0.0, 0.0), Vector3::new(-3.0, 0.0, 0.0)];
         assert!((fastest_relative_speed(&pair) - 6.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_compressed_start_counts_as_speed() {
+        // Two particles at rest 0.9σ apart hold φ_c(0.9); they reach the closest approach
+        // of a head-on pair whose ½μv² equals it (μ = ½): v² = 4 φ_c(0.9).
+        let material = Material::default();
+        let sys = System {
+            pos: vec![Vector3::zeros(), Vector3::new(0.9, 0.0, 0.0)],
+            vel: vec![Vector3::zeros(); 2],
+            mass: 1.0,
+            ..Default::default()
+        };
+        let v = effective_relative_speed(&material, &sys);
+        let phi = material.contact().energy(0.9);
+        assert!(phi > 1.0);
+        assert!((v * v - 4.0 * phi).abs() < 1e-12 * phi);
+        let st = stability(&material, v);
+        assert!((st.r_min - 0.9).abs() < 1e-9);
     }
 }

@@ -1,0 +1,201 @@
+//! Property tests over random small systems: the energy ledger, linear momentum and time
+//! reversibility of the integrator.
+//!
+//! A system is one or two pieces — lattice blocks of 1 to 6 sites a side, or two
+//! particles 0.9–1.45σ apart, bonded or not — the second closing on the first at up to
+//! 50 σ/τ, with κ in [1, 1e4], r_cut in (r_eq, 2σ], temperature in [0, 1] and either break
+//! rule. dt is a random fraction (0.1–1) of the accuracy bound `0.3/ω_max` of
+//! `hvi_dem::stability`, with ω_max from the effective relative speed.
+//!
+//! Case counts (`CASES_*` below) keep this file to a few seconds.
+
+mod common;
+
+use common::{break_defect, internal_energy, Case, Piece};
+use hvi_dem::ledger::Ledger;
+use hvi_dem::model::BreakRule;
+use nalgebra::Vector3;
+use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
+
+fn piece() -> impl Strategy<Value = Piece> {
+    prop_oneof![
+        (1u32..=6, 1u32..=6, 1u32..=6).prop_map(|(a, b, c)| Piece::Block([a, b, c])),
+        (0.9f64..1.45, any::<bool>()).prop_map(|(r, bonded)| Piece::Pair { r, bonded }),
+    ]
+}
+
+fn case() -> impl Strategy<Value = Case> {
+    (
+        prop::collection::vec(piece(), 1..=2),
+        0.0f64..0.5,
+        (-2.0f64..2.0, -2.0f64..2.0),
+        0.0f64..=50.0,
+        0.0f64..=4.0,
+        prop_oneof![Just(0.0), 0.0f64..=1.0],
+        0.001f64..=1.0,
+        prop_oneof![Just(BreakRule::Lammps), Just(BreakRule::All)],
+        0.1f64..1.0,
+        any::<u64>(),
+    )
+        .prop_map(
+            |(
+                pieces,
+                gap,
+                offset,
+                v_rel,
+                log_kappa,
+                temperature,
+                r_cut_frac,
+                rule,
+                dt_frac,
+                seed,
+            )| Case {
+                pieces,
+                gap,
+                offset: [offset.0, offset.1],
+                v_rel,
+                kappa: 10f64.powf(log_kappa),
+                temperature,
+                r_cut_frac,
+                rule,
+                dt_frac,
+                seed,
+            },
+        )
+}
+
+/// Shrunk failing cases, re-run first on every run (kept in the repository).
+const REGRESSIONS: &str = "proptest-regressions/energy_proptest.txt";
+/// Cases per property.
+const CASES_ENERGY: u32 = 4096;
+const CASES_REVERSE: u32 = 512;
+/// Longest run of a case (steps).
+const MAX_STEPS: u64 = 3000;
+
+/// Ledger bound constant: `|E(t) − E(0)| ≤ C (dt ω_max)² E_int + D(t)`.
+///
+/// Velocity Verlet on a harmonic mode of frequency ω keeps the shadow energy
+/// `½v² + ½ω²x²(1 − (ωdt)²/4)` exactly, so the true energy of the mode fluctuates by at
+/// most `(ωdt)²/4` of itself: C = 1/4 for a sum of harmonic modes with ω ≤ ω_max. The
+/// model is not harmonic: the pair potential's curvature jumps at r_eq (from κ to
+/// φ_c''(r_eq) = 57.15 ε/σ²) and the contact stiffens as r falls, so no exact shadow
+/// energy exists and each crossing of r_eq adds a small jump. Measured over 40 000
+/// random cases of this generator (up to 3000 steps): max ratio 0.42, above the
+/// harmonic 1/4; C = 1/2 bounds it. The shrunk counterexample to C = 1/4 is kept in
+/// proptest-regressions/: a bonded pair released from r = 1.194σ, whose ratio sits at the
+/// harmonic value 1/8 (a pair's frequency is sqrt(2κ/m), 1/√2 of the lattice ω_max) for
+/// its first 2000 steps, then wanders up with the r_eq crossings and stays at or below
+/// 0.36 for 10⁶ steps.
+const C: f64 = 0.5;
+
+/// What one run measured.
+struct Measured {
+    /// Largest `|E(t) − E(0)| − (the bound)` over the run; must stay ≤ 0.
+    worst_excess: f64,
+    /// Largest `|P(t) − P(0)| − (the round-off bound)`; must stay ≤ 0.
+    worst_momentum_excess: f64,
+    report: String,
+}
+
+/// Run `case` with breaking on, checking the ledger and momentum after every step.
+///
+/// - Ledger: `|E(t) − E(0)| ≤ C (dt ω_max)² E_int + D(t) + N ε (|E(0)| + 1)`, where
+///   `E_int` is the internal energy (total minus centre-of-mass kinetic energy) and D(t)
+///   the breaking defect summed over the breaks so far (see
+///   `common::break_defect`): a bond breaking at step n pulled in the first half kick of
+///   that step but not the second, an O(dt) error of `½ |F_b(r_n)| |r_n − r_{n−1}|`
+///   per break, positive (kinetic energy too high). The last term is round-off.
+/// - Momentum: pair forces are applied as ±(F/r)·d, so P changes only by rounding: per
+///   step at most ε of each particle's momentum and of its impulse `dt |F_i|`, plus the
+///   rounding of the sum P itself (`ε N_p Σ m|v_i|`, twice):
+///   `|P(t) − P(0)| ≤ ε Σ_steps (Σ m|v_i| + dt Σ |F_i|) + 2 ε N_p Σ m|v_i|`.
+fn measure(case: &Case) -> Measured {
+    let (mut engine, st) = case.engine(true);
+    let omega = st.omega_bond.max(st.omega_contact);
+    let first = Ledger::of(&engine);
+    let e_int = internal_energy(&engine, &first);
+    let dtw = engine.dt * omega;
+    let steps = case.steps(engine.dt, MAX_STEPS);
+    let p0 = Vector3::from(first.momentum);
+    let mut before: Vec<Vector3<f64>> = Vec::new();
+    let (mut defect, mut worst, mut max_ratio) = (0.0, f64::MIN, 0.0f64);
+    let (mut p_budget, mut worst_p, mut max_p_ratio) = (0.0, f64::MIN, 0.0f64);
+    for n in 1..=steps {
+        before.clone_from(&engine.sys.pos);
+        let k = engine.sys.broken.len();
+        engine.step(true);
+        defect += break_defect(&engine, &before, k);
+        let l = Ledger::of(&engine);
+        let de = (l.total - first.total).abs();
+        let roundoff = n as f64 * f64::EPSILON * (first.total.abs() + 1.0);
+        worst = worst.max(de - (C * dtw * dtw * e_int + defect + roundoff));
+        max_ratio =
+            max_ratio.max((de - defect).max(0.0) / (dtw * dtw * e_int).max(f64::MIN_POSITIVE));
+        let p_sum = engine.sys.vel.iter().map(|v| v.norm()).sum::<f64>() * engine.sys.mass;
+        let f_sum = engine.sys.force.iter().map(|f| f.norm()).sum::<f64>();
+        p_budget += f64::EPSILON * (p_sum + engine.dt * f_sum);
+        let summing = 2.0 * f64::EPSILON * engine.sys.len() as f64 * p_sum;
+        let dp = (Vector3::from(l.momentum) - p0).norm();
+        worst_p = worst_p.max(dp - p_budget - summing);
+        max_p_ratio = max_p_ratio.max(dp / (p_budget + summing));
+    }
+    Measured {
+        worst_excess: worst,
+        worst_momentum_excess: worst_p,
+        report: format!(
+            "{} particles, {steps} steps, dt·ω_max = {dtw:.3}, E_int = {e_int:.4e}, breaks {}, breaking defect {defect:.3e}, max (|ΔE| − D)/((dtω)² E_int) = {max_ratio:.3}, max |ΔP|/budget = {max_p_ratio:.3}",
+            engine.sys.len(),
+            engine.sys.broken.len()
+        ),
+    }
+}
+
+/// Positions after N steps forward, velocities reversed, N steps, compared with the
+/// start: `max_i |x_i − x_i(0)| ≤ ε · max(1, L) · N² / 100` with L the largest |x_i(0)|
+/// (σ), for N ≤ 400. Verlet is exactly time-reversible; what remains is round-off,
+/// about ε·L per step, amplified by the sensitivity of many-body motion to its initial
+/// state. Measured over 300 random cases: max 12.9 ε at N = 100 and 290 ε at N = 400
+/// (about N²/550); at N = 1600 the amplification is exponential (8·10⁶ ε), so the bound
+/// is stated only up to N = 400.
+fn reversal_error(case: &Case, n: u64) -> (f64, f64) {
+    let (mut engine, _) = case.engine(false);
+    let x0 = engine.sys.pos.clone();
+    for _ in 0..n {
+        engine.step(false);
+    }
+    engine.sys.vel.iter_mut().for_each(|v| *v = -*v);
+    for _ in 0..n {
+        engine.step(false);
+    }
+    let dx = engine
+        .sys
+        .pos
+        .iter()
+        .zip(&x0)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    let scale = x0.iter().map(|x| x.norm()).fold(1.0, f64::max);
+    (dx, f64::EPSILON * scale * (n * n) as f64 / 100.0)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: CASES_ENERGY, failure_persistence: Some(Box::new(FileFailurePersistence::Direct(REGRESSIONS))), ..ProptestConfig::default() })]
+
+    #[test]
+    fn ledger_within_bound_and_momentum_conserved(case in case()) {
+        let m = measure(&case);
+        prop_assert!(m.worst_excess <= 0.0, "ledger exceeds its bound by {:.3e}: {}", m.worst_excess, m.report);
+        prop_assert!(m.worst_momentum_excess <= 0.0, "momentum exceeds round-off by {:.3e}: {}", m.worst_momentum_excess, m.report);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: CASES_REVERSE, failure_persistence: Some(Box::new(FileFailurePersistence::Direct(REGRESSIONS))), ..ProptestConfig::default() })]
+
+    #[test]
+    fn reversed_run_returns_to_start(case in case(), n in 1u64..=400) {
+        let (dx, bound) = reversal_error(&case, n);
+        prop_assert!(dx <= bound, "after {n} steps each way |Δx| = {dx:.3e} > {bound:.3e}");
+    }
+}

@@ -73,21 +73,23 @@ const CASES_REVERSE: u32 = 512;
 /// Longest run of a case (steps).
 const MAX_STEPS: u64 = 3000;
 
-/// Ledger bound constant: `|E(t) − E(0)| ≤ C (dt ω_max)² E_int + D(t)`.
+/// Ledger bound constant: `|E(t) − E(0)| ≤ C (dt ω_max)² E_int + D(t)`, for runs of up
+/// to `MAX_STEPS` steps.
 ///
 /// Velocity Verlet on a harmonic mode of frequency ω keeps the shadow energy
 /// `½v² + ½ω²x²(1 − (ωdt)²/4)` exactly, so the true energy of the mode fluctuates by at
-/// most `(ωdt)²/4` of itself: C = 1/4 for a sum of harmonic modes with ω ≤ ω_max. The
-/// model is not harmonic: the pair potential's curvature jumps at r_eq (from κ to
-/// φ_c''(r_eq) = 57.15 ε/σ²) and the contact stiffens as r falls, so no exact shadow
-/// energy exists and each crossing of r_eq adds a small jump. Measured over 40 000
-/// random cases of this generator (up to 3000 steps): max ratio 0.42, above the
-/// harmonic 1/4; C = 1/2 bounds it. The shrunk counterexample to C = 1/4 is kept in
-/// proptest-regressions/: a bonded pair released from r = 1.194σ, whose ratio sits at the
-/// harmonic value 1/8 (a pair's frequency is sqrt(2κ/m), 1/√2 of the lattice ω_max) for
-/// its first 2000 steps, then wanders up with the r_eq crossings and stays at or below
-/// 0.36 for 10⁶ steps.
-const C: f64 = 0.5;
+/// most `(ωdt)²/4` of itself: C = 1/4 for a sum of harmonic modes with ω ≤ ω_max (an
+/// isolated pair, of frequency sqrt(2κ/m) = ω_max/√2, sits at 1/8). The model is not
+/// smooth: the pair force's slope jumps at r_eq (from −φ_c''(r_eq) = −57.15 ε/σ² inside
+/// to −κ, or to 0 for an unbonded pair, outside), so no exact shadow energy exists and
+/// each crossing of r_eq shifts the energy by a small O(dt²) amount. Mostly these
+/// average out; when the oscillation period locks onto dt they add up (a bonded pair
+/// r = 1.1384σ, κ = 4.98, dt·ω_max = 0.193 drifts linearly to 1.85 in 3000 steps, while
+/// dt/2 holds at 0.37 and dt/4 at 0.14). Measured maxima over 3000 steps: 0.42 over
+/// 40 000 cases of this generator, 1.85 over 20 000 bonded pairs alone; C = 2 bounds
+/// both. Shrunk counterexamples to C = 1/4 and C = 1/2 are kept in
+/// proptest-regressions/.
+const C: f64 = 2.0;
 
 /// What one run measured.
 struct Measured {
@@ -152,10 +154,10 @@ fn measure(case: &Case) -> Measured {
 }
 
 /// Positions after N steps forward, velocities reversed, N steps, compared with the
-/// start: `max_i |x_i − x_i(0)| ≤ ε · max(1, L) · N² / 100` with L the largest |x_i(0)|
-/// (σ), for N ≤ 400. Verlet is exactly time-reversible; what remains is round-off,
-/// about ε·L per step, amplified by the sensitivity of many-body motion to its initial
-/// state. Measured over 300 random cases: max 12.9 ε at N = 100 and 290 ε at N = 400
+/// start: `max_i |x_i − x_i(0)| ≤ ε · max(1, L) · (2N + N²/100)` with L the largest
+/// |x_i(0)| (σ), for N ≤ 400. Verlet is exactly time-reversible; what remains is
+/// round-off, at most about ε·L per step (the 2N term), amplified by the sensitivity of
+/// many-body motion to its initial state (the N² term). Measured over 300 random cases: max 12.9 ε at N = 100 and 290 ε at N = 400
 /// (about N²/550); at N = 1600 the amplification is exponential (8·10⁶ ε), so the bound
 /// is stated only up to N = 400.
 fn reversal_error(case: &Case, n: u64) -> (f64, f64) {
@@ -176,7 +178,10 @@ fn reversal_error(case: &Case, n: u64) -> (f64, f64) {
         .map(|(a, b)| (a - b).norm())
         .fold(0.0, f64::max);
     let scale = x0.iter().map(|x| x.norm()).fold(1.0, f64::max);
-    (dx, f64::EPSILON * scale * (n * n) as f64 / 100.0)
+    (
+        dx,
+        f64::EPSILON * scale * (2.0 * n as f64 + (n * n) as f64 / 100.0),
+    )
 }
 
 proptest! {

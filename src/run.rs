@@ -72,8 +72,18 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
             ),
         ));
     }
-    if dt > stab.dt_accurate {
-        eprintln!("warning: run.dt = {dt} is above the accuracy bound {:.3e}; expect ledger error above 1e-3", stab.dt_accurate);
+    if dt > stab.dt_hard {
+        eprintln!(
+            "warning: run.dt = {dt} is above the stability bound {:.3e} (forced); expect a blow-up",
+            stab.dt_hard
+        );
+    } else if dt > stab.dt_accurate {
+        let dtw = dt * stab.omega_bond.max(stab.omega_contact);
+        eprintln!(
+            "warning: run.dt = {dt} is above the accuracy bound {:.3e}; expect ledger errors up to (dt·ω_max)²/4 = {:.1e} of the internal energy",
+            stab.dt_accurate,
+            0.25 * dtw * dtw
+        );
     }
     let staging = prepare_output(out, opts.overwrite)?;
     let result = integrate(scene, sys, stab, &staging, opts);
@@ -176,8 +186,11 @@ fn integrate(
     let tolerance = 0.05;
     for step in 1..=steps {
         let tally = step % r.thermo_every == 0 || step == steps;
+        let dump_now = r.dump_every > 0 && step % r.dump_every == 0;
         engine.step(tally);
-        if tally {
+        // Before anything of this step is written: no output ever holds a non-finite
+        // value (NaN propagates, so a blow-up between outputs is caught at the next one).
+        if tally || dump_now {
             if let Some((i, what)) = engine.first_non_finite() {
                 return Err(blow_up(
                     step,
@@ -187,6 +200,8 @@ fn integrate(
                     r.dt,
                 ));
             }
+        }
+        if tally {
             last = Ledger::of(&engine);
             let err = last.relative_error(&first);
             max_err = max_err.max(err);
@@ -214,10 +229,8 @@ fn integrate(
                 last.breaks
             ));
         }
-        if let Some(d) = dump_out.as_mut() {
-            if step % r.dump_every == 0 {
-                dump::write_frame(d, step, &engine.sys).map_err(io_err("dump.lammpstrj"))?;
-            }
+        if let Some(d) = dump_out.as_mut().filter(|_| dump_now) {
+            dump::write_frame(d, step, &engine.sys).map_err(io_err("dump.lammpstrj"))?;
         }
         if step % 64 == 0 {
             bar.set_position(step);

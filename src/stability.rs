@@ -27,7 +27,9 @@ pub struct Stability {
     pub omega_contact: f64,
     /// Hard bound `2 / ω_max`: above it the integration is unstable.
     pub dt_hard: f64,
-    /// Accuracy bound `0.3 / ω_max`: below it the ledger holds to about 1e-3.
+    /// Accuracy bound `0.3 / ω_max`: below it Verlet's energy error on the stiffest mode,
+    /// `(dt·ω)²/4` of that mode's energy, stays under 2.3 %; on whole scenes the relative
+    /// ledger error is far smaller (verification/README.md).
     pub dt_accurate: f64,
 }
 

@@ -1,0 +1,235 @@
+//! Stability on stiff and extreme scenes: at the suggested dt the ledger holds; at ten
+//! times that dt `run` refuses, and when forced stops with step, particle, cause and a
+//! suggested dt — leaving no output folder behind.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use hvi_dem::error::Error;
+use hvi_dem::run::{run, RunOptions};
+use hvi_dem::scene::Scene;
+use hvi_dem::stability::{effective_relative_speed, stability};
+
+/// Stiff: κ = 1e4 (ω_bond = 200/τ), a warm 6×6×3 plate hit by a 2×2×2 block at 20 σ/τ.
+fn stiff(dt: f64, steps: u64) -> String {
+    format!(
+        r#"
+name = "stiff"
+seed = 5
+material = {{ kappa = 1e4 }}
+breaking = {{ r_cut = 1.2, rule = "lammps" }}
+run = {{ dt = {dt:e}, steps = {steps}, thermo_every = 10, dump_every = 20 }}
+[[body]]
+name = "plate"
+shape = {{ kind = "block", nx = 6, ny = 6, nz = 3 }}
+temperature = 0.3
+[[body]]
+name = "block"
+shape = {{ kind = "block", nx = 2, ny = 2, nz = 2 }}
+center = [0.5, 0.5, 3.0]
+velocity = [0.0, 0.0, -20.0]
+temperature = 0.3
+"#
+    )
+}
+
+/// Extreme: two particles starting 0.8σ apart (φ_c = 208 ε) closing at 100 σ/τ; after
+/// the bounce the lower one strikes a 4×4×4 block at 50 σ/τ.
+fn extreme(dt: f64, steps: u64) -> String {
+    format!(
+        r#"
+name = "extreme"
+breaking = {{ r_cut = 1.5, rule = "all" }}
+run = {{ dt = {dt:e}, steps = {steps}, thermo_every = 10, dump_every = 20 }}
+[[body]]
+name = "block"
+shape = {{ kind = "block", nx = 4, ny = 4, nz = 4 }}
+[[body]]
+name = "pair"
+center = [0.0, 0.0, 3.5]
+shape = {{ kind = "points", positions = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.8]], velocities = [[0.0, 0.0, 50.0], [0.0, 0.0, -50.0]] }}
+"#
+    )
+}
+
+/// Simulated time each scene needs to play out (τ).
+const STIFF_TIME: f64 = 0.6;
+const EXTREME_TIME: f64 = 0.3;
+
+fn scene_at(make: fn(f64, u64) -> String, dt: f64, time: f64) -> Scene {
+    let steps = (time / dt).ceil() as u64;
+    Scene::from_toml(&make(dt, steps), "test scene").expect("valid test scene")
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("stability-{name}"))
+}
+
+fn opts(force_dt: bool) -> RunOptions {
+    RunOptions {
+        overwrite: true,
+        force_dt,
+        progress: false,
+    }
+}
+
+/// The number after "suggested dt ≤ " in a blow-up message.
+fn suggested(msg: &str) -> f64 {
+    let tail = msg
+        .split("suggested dt ≤ ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no suggested dt in: {msg}"));
+    tail.trim()
+        .parse()
+        .unwrap_or_else(|_| panic!("bad suggested dt in: {msg}"))
+}
+
+/// The whole cycle for one scene: 10× the accuracy bound is refused; forced, it stops
+/// with a blow-up naming step, particle, cause and suggested dt, and leaves no output;
+/// at the suggested dt the run completes with the ledger within `(dt·ω_max)²/4` — the
+/// harmonic Verlet bound at dt·ω_max = 0.3, 0.0225 — and in fact far tighter.
+fn cycle(name: &str, make: fn(f64, u64) -> String, time: f64, ledger_tolerance: f64) {
+    let probe = scene_at(make, 1.0, time);
+    let sys = probe.build().unwrap();
+    let st = stability(
+        &probe.material,
+        effective_relative_speed(&probe.material, &sys),
+    );
+    let big = 10.0 * st.dt_accurate;
+    let out = out_dir(name);
+    if out.exists() {
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+
+    let refused = run(&scene_at(make, big, time), &out, &opts(false)).unwrap_err();
+    assert!(
+        matches!(refused, Error::Input(_)),
+        "{name}: expected refusal, got {refused}"
+    );
+    let msg = refused.to_string();
+    assert!(
+        msg.starts_with("run.dt") && msg.contains("--force-dt"),
+        "{name}: {msg}"
+    );
+    assert!(!out.exists(), "{name}: a refused run wrote output");
+
+    let stopped = run(&scene_at(make, big, time), &out, &opts(true)).unwrap_err();
+    let msg = stopped.to_string();
+    assert!(
+        matches!(stopped, Error::Run(_)),
+        "{name}: expected a blow-up, got {msg}"
+    );
+    assert!(
+        msg.starts_with("blow-up at step ") && msg.contains(", particle "),
+        "{name}: {msg}"
+    );
+    assert!(
+        msg.contains("non-finite") || msg.contains("ledger error"),
+        "{name}: no cause in {msg}"
+    );
+    assert!(!out.exists(), "{name}: a failed run left output");
+    let dt = suggested(&msg);
+    assert!(
+        dt <= st.dt_accurate * (1.0 + 1e-3),
+        "{name}: suggested {dt} above the accuracy bound {}",
+        st.dt_accurate
+    );
+    eprintln!("{name}: dt = {big:.3e} → {msg}");
+
+    let s = run(&scene_at(make, dt, time), &out, &opts(false)).expect("runs at the suggested dt");
+    eprintln!(
+        "{name}: at the suggested dt = {dt:.3e}: {} steps, {} breaks, max relative ledger error {:.3e}",
+        s.steps, s.bonds_broken, s.max_relative_ledger_error
+    );
+    assert!(s.bonds_broken > 0, "{name}: the scene should break bonds");
+    assert!(
+        s.max_relative_ledger_error < ledger_tolerance,
+        "{name}: ledger error {:.3e}",
+        s.max_relative_ledger_error
+    );
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn stiff_scene_holds_at_the_suggested_dt_and_stops_at_ten_times() {
+    cycle("stiff", stiff, STIFF_TIME, 0.0225);
+}
+
+#[test]
+fn extreme_scene_holds_at_the_suggested_dt_and_stops_at_ten_times() {
+    cycle("extreme", extreme, EXTREME_TIME, 0.0225);
+}
+
+/// The same refusal, warning and blow-up through the command line: exit code 2 and a
+/// one-line error naming `run.dt` for the refusal, a warning above the accuracy bound,
+/// exit code 1 and a one-line blow-up message when forced; `check` prints the bounds.
+#[test]
+fn command_line_refuses_warns_and_stops() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("stability-cli");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let probe = scene_at(stiff, 1.0, STIFF_TIME);
+    let st = stability(
+        &probe.material,
+        effective_relative_speed(&probe.material, &probe.build().unwrap()),
+    );
+    let bin = env!("CARGO_BIN_EXE_hvi-dem");
+    let write = |dt: f64| {
+        let p = dir.join(format!("stiff-{dt:e}.toml"));
+        std::fs::write(&p, stiff(dt, (STIFF_TIME / dt).ceil() as u64)).unwrap();
+        p
+    };
+    let out = dir.join("out");
+    let run_cli = |scene: &Path, force_dt: bool| {
+        let mut c = Command::new(bin);
+        c.arg("run")
+            .arg(scene)
+            .arg("--out")
+            .arg(&out)
+            .arg("--force");
+        if force_dt {
+            c.arg("--force-dt");
+        }
+        c.output().unwrap()
+    };
+
+    let big = write(10.0 * st.dt_accurate);
+    let check = Command::new(bin).arg("check").arg(&big).output().unwrap();
+    let text = String::from_utf8_lossy(&check.stdout);
+    assert!(check.status.success());
+    assert!(
+        text.contains(&format!("hard bound {:.4e}", st.dt_hard)) && text.contains("UNSTABLE"),
+        "{text}"
+    );
+
+    let refused = run_cli(&big, false);
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{err}");
+    assert!(
+        err.starts_with("error: run.dt") && err.lines().count() == 1,
+        "{err}"
+    );
+    assert!(!out.exists());
+
+    let stopped = run_cli(&big, true);
+    let err = String::from_utf8_lossy(&stopped.stderr);
+    assert_eq!(stopped.status.code(), Some(1), "{err}");
+    let last = err.lines().last().unwrap_or("");
+    assert!(
+        last.starts_with("error: blow-up at step ") && last.contains("suggested dt ≤"),
+        "{err}"
+    );
+    assert!(
+        !out.exists() && !dir.join("out.partial").exists(),
+        "a failed run left output"
+    );
+
+    let between = write(2.0 * st.dt_accurate);
+    let warned = run_cli(&between, false);
+    let err = String::from_utf8_lossy(&warned.stderr);
+    assert!(
+        err.contains("warning: run.dt") && err.contains("accuracy bound"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -176,3 +176,4 @@ pub fn break_defect(engine: &Engine, before: &[Vector3<f64>], first_new: usize) 
 pub fn breaking_of(engine: &Engine) -> Option<Breaking> {
     engine.breaking()
 }
+pub mod convergence;

@@ -1,14 +1,14 @@
 //! Neighbour finding: a cell list feeding a half Verlet list with a skin.
 //!
-//! Every pair within `r_eq + skin` is listed once (as `j > i` under `i`). The list stays
-//! valid until some particle has moved more than `skin / 2` since the build, because then
-//! no unlisted pair can have come within `r_eq`. A bond break never forces a rebuild:
+//! Every pair within `r_eq + skin` is listed once, under one of its two particles. The list
+//! stays valid until some particle has moved more than `skin / 2` since the build, because
+//! then no unlisted pair can have come within `r_eq`. A bond break never forces a rebuild:
 //! bonded pairs are ordinary pairs for the contact term.
 
 use nalgebra::Vector3;
 
-/// Half neighbour list in compressed rows: the partners of `i` are
-/// `list[start[i]..start[i + 1]]`.
+/// Half neighbour list in compressed rows, one row per particle in cell order: row `s`
+/// belongs to particle `by_cell[s]` and holds `list[start[s]..start[s + 1]]`.
 #[derive(Debug, Clone, Default)]
 pub struct NeighborList {
     /// Listing radius `r_eq + skin` (σ).
@@ -19,10 +19,13 @@ pub struct NeighborList {
     list: Vec<u32>,
     /// Positions at the last build, for the displacement test.
     at_build: Vec<Vector3<f64>>,
-    /// Cell list scratch: particles sorted by cell, and each cell's first entry.
-    cell_start: Vec<u32>,
+    /// Particles in cell order, each particle's place in it, and each cell's first place.
     by_cell: Vec<u32>,
+    slot_of: Vec<u32>,
+    cell_start: Vec<u32>,
+    /// Scratch: each particle's cell, and positions in cell order for contiguous scans.
     cell_of: Vec<u32>,
+    binned: Vec<Vector3<f64>>,
     /// Number of builds so far.
     pub builds: u64,
 }
@@ -37,14 +40,27 @@ impl NeighborList {
         }
     }
 
-    /// Partners `j > i` of particle `i` within the listing radius at the last build.
-    #[inline]
+    /// Partners of particle `i` within the listing radius at the last build (each pair
+    /// appears under one of its two particles).
     pub fn partners(&self, i: usize) -> &[u32] {
-        &self.list[self.start[i] as usize..self.start[i + 1] as usize]
+        self.row(self.slot_of[i] as usize)
     }
 
-    /// Positions at the last build. The list is a pure function of them (partners are
-    /// sorted), so rebuilding from these restores it bit for bit, e.g. after a restart.
+    /// Every particle with its partners, in cell order (the order the force loop walks).
+    pub fn rows(&self) -> impl Iterator<Item = (usize, &[u32])> + '_ {
+        self.by_cell
+            .iter()
+            .enumerate()
+            .map(|(s, &i)| (i as usize, self.row(s)))
+    }
+
+    #[inline]
+    fn row(&self, s: usize) -> &[u32] {
+        &self.list[self.start[s] as usize..self.start[s + 1] as usize]
+    }
+
+    /// Positions at the last build. The list is a pure function of them, so rebuilding
+    /// from these restores it bit for bit, e.g. after a restart.
     pub fn positions_at_build(&self) -> &[Vector3<f64>] {
         &self.at_build
     }
@@ -54,21 +70,21 @@ impl NeighborList {
         self.list.len()
     }
 
-    /// True when some particle moved more than `skin / 2` since the last build (or there
-    /// was none).
-    pub fn needs_rebuild(&self, pos: &[Vector3<f64>]) -> bool {
-        if self.at_build.len() != pos.len() {
-            return true;
-        }
-        let limit = 0.25 * self.skin * self.skin;
-        pos.iter()
-            .zip(&self.at_build)
-            .any(|(x, x0)| (x - x0).norm_squared() > limit)
+    /// True when particle `i`, now at `x`, has moved more than `skin / 2` since the last
+    /// build (or there was none), so the list must be rebuilt.
+    #[inline]
+    pub fn moved_too_far(&self, i: usize, x: &Vector3<f64>) -> bool {
+        self.at_build
+            .get(i)
+            .is_none_or(|x0| (x - x0).norm_squared() > 0.25 * self.skin * self.skin)
     }
 
-    /// Rebuild from `pos` in O(N): bin particles into cubic cells at least `radius` wide
-    /// (wider when the particles are spread thin, so that cells never outnumber 2N), then
-    /// list pairs from each particle's own and 26 neighbouring cells.
+    /// Rebuild from `pos` in O(N). Particles are binned into cubic cells at least
+    /// `radius` wide (wider when they are spread thin, so that cells never outnumber 2N)
+    /// by a counting sort, and their positions copied in cell order so that each cell is
+    /// scanned from contiguous memory. Cell by cell, each particle is paired with the
+    /// particles after it in its own cell and those in the 13 forward neighbour cells, so
+    /// each pair is found once. The result is a pure function of `pos`.
     pub fn build(&mut self, pos: &[Vector3<f64>]) {
         let n = pos.len();
         self.builds += 1;
@@ -76,8 +92,10 @@ impl NeighborList {
         self.at_build.extend_from_slice(pos);
         self.start.clear();
         self.list.clear();
+        self.start.push(0);
+        self.by_cell.clear();
+        self.slot_of.clear();
         if n == 0 {
-            self.start.push(0);
             return;
         }
         let (lo, hi) = bounds(pos);
@@ -106,39 +124,81 @@ impl NeighborList {
         for c in 0..ncell {
             self.cell_start[c + 1] += self.cell_start[c];
         }
-        let mut fill = self.cell_start.clone();
-        self.by_cell.clear();
         self.by_cell.resize(n, 0);
+        self.slot_of.resize(n, 0);
+        self.binned.clear();
+        self.binned.resize(n, Vector3::zeros());
         for (i, &c) in self.cell_of.iter().enumerate() {
-            self.by_cell[fill[c as usize] as usize] = i as u32;
-            fill[c as usize] += 1;
+            // `cell_start[c]` serves as the fill pointer of cell c, then is restored below.
+            let slot = self.cell_start[c as usize] as usize;
+            self.cell_start[c as usize] += 1;
+            self.by_cell[slot] = i as u32;
+            self.slot_of[i] = slot as u32;
+            self.binned[slot] = pos[i];
         }
+        for c in (1..=ncell).rev() {
+            self.cell_start[c] = self.cell_start[c - 1];
+        }
+        self.cell_start[0] = 0;
         let rsq_max = self.radius * self.radius;
-        self.start.push(0);
-        for i in 0..n {
-            let c = self.cell_of[i] as usize;
-            let (cx, cy, cz) = (c % dims.x, (c / dims.x) % dims.y, c / (dims.x * dims.y));
-            for z in cz.saturating_sub(1)..(cz + 2).min(dims.z) {
-                for y in cy.saturating_sub(1)..(cy + 2).min(dims.y) {
-                    for x in cx.saturating_sub(1)..(cx + 2).min(dims.x) {
-                        let cell = (z * dims.y + y) * dims.x + x;
-                        let members = &self.by_cell
-                            [self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize];
-                        for &j in members {
-                            if j as usize > i && (pos[i] - pos[j as usize]).norm_squared() < rsq_max
-                            {
-                                self.list.push(j);
-                            }
-                        }
-                    }
+        let mut ranges = Vec::with_capacity(13);
+        for c in 0..ncell {
+            let (first, end) = (self.cell_start[c] as usize, self.cell_start[c + 1] as usize);
+            if first == end {
+                continue;
+            }
+            let (cx, cy, cz) = (
+                (c % dims.x) as isize,
+                ((c / dims.x) % dims.y) as isize,
+                (c / (dims.x * dims.y)) as isize,
+            );
+            ranges.clear();
+            let mut span = 0;
+            for (dz, dy, dx) in forward_cells() {
+                let (x, y, z) = (cx + dx, cy + dy, cz + dz);
+                if x < 0
+                    || y < 0
+                    || x >= dims.x as isize
+                    || y >= dims.y as isize
+                    || z >= dims.z as isize
+                {
+                    continue;
+                }
+                let cell = (z as usize * dims.y + y as usize) * dims.x + x as usize;
+                let (a, b) = (
+                    self.cell_start[cell] as usize,
+                    self.cell_start[cell + 1] as usize,
+                );
+                if a < b {
+                    ranges.push(a..b);
+                    span += b - a;
                 }
             }
-            // Ascending partners: a deterministic order that does not depend on binning.
-            let s = *self.start.last().unwrap() as usize;
-            self.list[s..].sort_unstable();
-            self.start.push(self.list.len() as u32);
+            for s in first..end {
+                let xi = self.binned[s];
+                // Branch-free: every candidate is written, and kept only if within range
+                // (about one in seven is, so a branch would mispredict often).
+                let mut len = self.list.len();
+                self.list.resize(len + span + (end - s - 1), 0);
+                for r in std::iter::once(s + 1..end).chain(ranges.iter().cloned()) {
+                    for (x, &j) in self.binned[r.clone()].iter().zip(&self.by_cell[r]) {
+                        self.list[len] = j;
+                        len += usize::from((xi - x).norm_squared() < rsq_max);
+                    }
+                }
+                self.list.truncate(len);
+                self.start.push(len as u32);
+            }
         }
     }
+}
+
+/// The 13 neighbour-cell offsets `(dz, dy, dx)` lexicographically after `(0, 0, 0)`: with
+/// the own cell, each pair of cells is visited once.
+fn forward_cells() -> impl Iterator<Item = (isize, isize, isize)> {
+    (0..=1)
+        .flat_map(|dz| (-1..=1).flat_map(move |dy| (-1..=1).map(move |dx| (dz, dy, dx))))
+        .filter(|&o| o > (0, 0, 0))
 }
 
 /// Axis-aligned bounding box of `pos`.
@@ -176,14 +236,15 @@ mod tests {
         for i in 0..pos.len() {
             for j in i + 1..pos.len() {
                 let within = (pos[i] - pos[j]).norm_squared() < 1.42 * 1.42;
-                assert_eq!(within, nl.partners(i).contains(&(j as u32)), "pair {i} {j}");
+                let listed = nl.partners(i).contains(&(j as u32)) as usize
+                    + nl.partners(j).contains(&(i as u32)) as usize;
+                assert_eq!(within as usize, listed, "pair {i} {j}");
                 brute += within as usize;
             }
         }
         assert_eq!(brute, nl.pair_count());
-        assert!(!nl.needs_rebuild(&pos));
-        let mut moved = pos.clone();
-        moved[17].x += 0.151;
-        assert!(nl.needs_rebuild(&moved));
+        assert!(!nl.moved_too_far(17, &pos[17]));
+        assert!(nl.moved_too_far(17, &(pos[17] + Vector3::new(0.151, 0.0, 0.0))));
+        assert!(!nl.moved_too_far(17, &(pos[17] + Vector3::new(0.149, 0.0, 0.0))));
     }
 }

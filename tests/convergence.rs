@@ -14,6 +14,12 @@ fn position_and_energy_errors_are_second_order() {
     let e: Vec<f64> = rows.iter().map(|r| r.energy_error).collect();
     let (po, eo) = (order(&dt, &p), order(&dt, &e));
     eprintln!("{rows:#?}\nfitted order: position {po:.3}, energy {eo:.3}");
-    assert!((po - 2.0).abs() < 0.1, "position error order {po:.3}: {rows:?}");
-    assert!((eo - 2.0).abs() < 0.1, "energy error order {eo:.3}: {rows:?}");
+    assert!(
+        (po - 2.0).abs() < 0.1,
+        "position error order {po:.3}: {rows:?}"
+    );
+    assert!(
+        (eo - 2.0).abs() < 0.1,
+        "energy error order {eo:.3}: {rows:?}"
+    );
 }

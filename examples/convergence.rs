@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release --example convergence`
 
-#[path = "../tests/common/convergence.rs"]
+#[path = "../tests/systems/convergence.rs"]
 mod convergence;
 
 use std::fmt::Write;
@@ -15,7 +15,7 @@ fn main() {
     let p: Vec<f64> = rows.iter().map(|r| r.position_error).collect();
     let e: Vec<f64> = rows.iter().map(|r| r.energy_error).collect();
     let mut out = String::new();
-    writeln!(out, "# hvi-dem convergence: scene tests/common/convergence.rs (plate 6x6x3 + block 3x3x3 at 2 sigma/tau, kappa 100, T 0.1, no breaking)").unwrap();
+    writeln!(out, "# hvi-dem convergence: scene tests/systems/convergence.rs (plate 6x6x3 + block 3x3x3 at 2 sigma/tau, kappa 100, T 0.1, no breaking)").unwrap();
     writeln!(
         out,
         "# horizon {horizon} tau; reference dt = {:e} (smallest dt / 16)",

@@ -2,9 +2,9 @@
 //! error and the ledger error both fall as dt², fitted order 2 ± 0.1. The full table is
 //! verification/convergence/table.tsv (`cargo run --release --example convergence`).
 
-mod common;
+mod systems;
 
-use common::convergence::{order, sweep};
+use systems::convergence::{order, sweep};
 
 #[test]
 fn position_and_energy_errors_are_second_order() {

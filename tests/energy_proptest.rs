@@ -9,9 +9,9 @@
 //!
 //! Case counts (`CASES_*` below) keep this file to a few seconds.
 
-mod common;
+mod systems;
 
-use common::{break_defect, internal_energy, Case, Piece};
+use systems::{break_defect, internal_energy, Case, Piece};
 use hvi_dem::ledger::Ledger;
 use hvi_dem::model::BreakRule;
 use nalgebra::Vector3;
@@ -105,7 +105,7 @@ struct Measured {
 /// - Ledger: `|E(t) − E(0)| ≤ C (dt ω_max)² E_int + D(t) + N ε (|E(0)| + 1)`, where
 ///   `E_int` is the internal energy (total minus centre-of-mass kinetic energy) and D(t)
 ///   the breaking defect summed over the breaks so far (see
-///   `common::break_defect`): a bond breaking at step n pulled in the first half kick of
+///   `systems::break_defect`): a bond breaking at step n pulled in the first half kick of
 ///   that step but not the second, an O(dt) error of `½ |F_b(r_n)| |r_n − r_{n−1}|`
 ///   per break, positive (kinetic energy too high). The last term is round-off.
 /// - Momentum: pair forces are applied as ±(F/r)·d, so P changes only by rounding: per

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Regenerates table.tsv and work-precision.png: builds hvi-dem, installs matplotlib into
+# target/plot-venv on first use, and runs the sweep (LAMMPS from $LAMMPS_VENV,
+# target/lammps-venv or /tmp/lmpvenv/v).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+cargo build --release --quiet
+if [ ! -x target/plot-venv/bin/python ]; then
+    python3 -m venv target/plot-venv
+    target/plot-venv/bin/pip install --quiet matplotlib
+fi
+exec target/plot-venv/bin/python verification/work-precision/work_precision.py

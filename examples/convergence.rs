@@ -1,10 +1,14 @@
-//! Regenerates verification/convergence/table.tsv: global position error and ledger
-//! error against dt on a smooth scene, with the fitted orders.
+//! Regenerates verification/convergence/table.tsv — global position error and ledger
+//! error against dt on a smooth scene, with the fitted orders — and
+//! verification/convergence/breaking.tsv: the ledger change of the canonical impact
+//! against dt, split into the breaking defect (first order) and the rest (second order).
 //!
 //! `cargo run --release --example convergence`
 
-#[path = "../tests/systems/convergence.rs"]
-mod convergence;
+#[path = "../tests/systems/mod.rs"]
+mod systems;
+
+use systems::convergence;
 
 use std::fmt::Write;
 
@@ -48,9 +52,58 @@ fn main() {
         convergence::order(&dts, &e)
     )
     .unwrap();
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("verification/convergence/table.tsv");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = root.join("verification/convergence/table.tsv");
     std::fs::write(&path, &out).expect("write the table");
+    print!("{out}");
+    println!("written to {}", path.display());
+    breaking(root);
+}
+
+/// The canonical impact with breaking: ledger change at 2 τ, the breaking defect, and the
+/// residual, with their fitted orders.
+fn breaking(root: &std::path::Path) {
+    let scene_path = root.join("verification/work-precision/impact.toml");
+    let scene = hvi_dem::scene::Scene::load(&scene_path).expect("the impact scene");
+    let dts = [0.004, 0.002, 0.001, 0.0005];
+    let rows = convergence::breaking_sweep(&scene, &dts, 2.0);
+    let mut out = String::new();
+    writeln!(out, "# hvi-dem ledger with breaking: verification/work-precision/impact.toml (2712 particles), horizon 2 tau").unwrap();
+    writeln!(out, "# ledger_change = E(T) - E(0); defect = sum over breaks of 1/2 kappa (r_n - r_eq) |r_n - r_(n-1)|; residual = ledger_change - defect (energies in epsilon)").unwrap();
+    writeln!(
+        out,
+        "dt\tbreaks\tledger_change\trelative_change\tdefect\tresidual\texplained_by_defect"
+    )
+    .unwrap();
+    for r in &rows {
+        let residual = r.ledger_change - r.defect;
+        writeln!(
+            out,
+            "{:e}\t{}\t{:.6e}\t{:.6e}\t{:.6e}\t{:.6e}\t{:.4}",
+            r.dt,
+            r.breaks,
+            r.ledger_change,
+            r.ledger_change / r.e0,
+            r.defect,
+            residual,
+            r.defect / r.ledger_change
+        )
+        .unwrap();
+    }
+    let change: Vec<f64> = rows.iter().map(|r| r.ledger_change.abs()).collect();
+    let residual: Vec<f64> = rows
+        .iter()
+        .map(|r| (r.ledger_change - r.defect).abs())
+        .collect();
+    writeln!(
+        out,
+        "# fitted order: ledger change {:.3}, residual {:.3}",
+        convergence::order(&dts, &change),
+        convergence::order(&dts, &residual)
+    )
+    .unwrap();
+    let path = root.join("verification/convergence/breaking.tsv");
+    std::fs::write(&path, &out).expect("write the breaking table");
     print!("{out}");
     println!("written to {}", path.display());
 }

@@ -11,12 +11,12 @@
 
 mod systems;
 
-use systems::{break_defect, internal_energy, Case, Piece};
 use hvi_dem::ledger::Ledger;
 use hvi_dem::model::BreakRule;
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
+use systems::{break_defect, internal_energy, Case, Piece};
 
 fn piece() -> impl Strategy<Value = Piece> {
     prop_oneof![

@@ -85,3 +85,45 @@ pub fn order(x: &[f64], y: &[f64]) -> f64 {
     let sxx: f64 = lx.iter().map(|a| (a - mx) * (a - mx)).sum();
     sxy / sxx
 }
+
+/// One row of the breaking table.
+#[derive(Debug, Clone, Copy)]
+pub struct BreakRow {
+    pub dt: f64,
+    /// Ledger change at the horizon, `E(T) − E(0)` (ε).
+    pub ledger_change: f64,
+    /// The breaking defect summed over every break (ε), see `super::break_defect`.
+    pub defect: f64,
+    pub breaks: usize,
+    /// `|E(0)|` (ε).
+    pub e0: f64,
+}
+
+/// The ledger change of a breaking scene to `horizon` (τ) at each dt, and the part of it
+/// the breaking defect predicts.
+pub fn breaking_sweep(scene: &Scene, dts: &[f64], horizon: f64) -> Vec<BreakRow> {
+    dts.iter()
+        .map(|&dt| {
+            let sys = scene.build().expect("valid breaking scene");
+            let mut e = Engine::new(sys, &scene.material, scene.breaking(), dt, scene.run.skin);
+            let first = Ledger::of(&e);
+            let mut defect = 0.0;
+            let mut before = Vec::new();
+            let steps = (horizon / dt).round() as u64;
+            for n in 1..=steps {
+                before.clone_from(&e.sys.pos);
+                let k = e.sys.broken.len();
+                e.step(n == steps);
+                defect += super::break_defect(&e, &before, k);
+            }
+            let last = Ledger::of(&e);
+            BreakRow {
+                dt,
+                ledger_change: last.total - first.total,
+                defect,
+                breaks: e.sys.broken.len(),
+                e0: first.total.abs(),
+            }
+        })
+        .collect()
+}

@@ -40,6 +40,13 @@ def lammps_venv():
     return None
 
 
+def lmp_binary(venv):
+    """The LAMMPS executable itself: the wheel's bin/lmp is a Python launcher whose start-up
+    would be timed with the run."""
+    real = sorted(venv.glob("lib/python3*/site-packages/lammps/lmp"))
+    return real[0] if real else venv / "bin" / "lmp"
+
+
 def scene_text(dt):
     steps = round(HORIZON / dt)
     thermo = round(THERMO_DT / dt)
@@ -100,9 +107,9 @@ def lammps_run(dt, venv, repeats=REPEATS, ledger=True):
     text, steps, thermo = scene_text(dt)
     (tag / "scene.toml").write_text(text)
     deck = tag / "deck"
-    subprocess.run([BIN, "deck", tag / "scene.toml", "--out", deck, "--force"], check=True, capture_output=True)
+    subprocess.run([BIN, "deck", tag / "scene.toml", "--out", deck], check=True, capture_output=True)
     env = dict(os.environ, LD_LIBRARY_PATH=str(venv / "lib"))
-    wall = timed([venv / "bin" / "lmp", "-in", "in.lammps", "-log", "log.lammps", "-screen", "none"], cwd=deck, env=env, repeats=repeats)
+    wall = timed([lmp_binary(venv), "-in", "in.lammps", "-log", "log.lammps", "-screen", "none"], cwd=deck, env=env, repeats=repeats)
     row = dict(dt=dt, steps=steps, wall=wall, frame=last_frame(deck / "dump.lammpstrj"))
     if ledger:
         p = subprocess.run([venv / "bin" / "python", HERE / "lammps_ledger.py", deck, str(thermo)], env=env,

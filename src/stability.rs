@@ -17,7 +17,7 @@ use crate::system::System;
 /// The dt bounds of a scene (τ), and the numbers behind them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Stability {
-    /// Fastest relative speed assumed (σ/τ).
+    /// Relative speed assumed (σ/τ): for a scene, [`effective_relative_speed`].
     pub v_rel: f64,
     /// Closest approach of a head-on pair at `v_rel` (σ).
     pub r_min: f64,

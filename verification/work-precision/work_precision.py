@@ -30,7 +30,7 @@ DTS = [0.008, 0.004, 0.002, 0.001, 0.0005, 0.00025]
 REF_DT = DTS[-1] / 16
 HORIZON = 2.0  # τ
 THERMO_DT = 0.04  # τ between ledger samples
-REPEATS = 3
+REPEATS = 5
 
 
 def lammps_venv():

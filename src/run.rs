@@ -191,11 +191,13 @@ fn integrate(
     for step in 1..=steps {
         let tally = step % r.thermo_every == 0 || step == steps;
         let dump_now = r.dump_every > 0 && step % r.dump_every == 0;
-        engine.step(tally);
+        // Every step that writes output is checked first, so no output holds a non-finite
+        // value or a state past a ledger jump (NaN propagates, so a blow-up between
+        // outputs is caught at the next one).
+        let check = tally || dump_now;
+        engine.step(check);
         let output_clock = Instant::now();
-        // Before anything of this step is written: no output ever holds a non-finite
-        // value (NaN propagates, so a blow-up between outputs is caught at the next one).
-        if tally || dump_now {
+        if check {
             if let Some((i, what)) = engine.first_non_finite() {
                 return Err(blow_up(
                     step,
@@ -206,10 +208,9 @@ fn integrate(
                 ));
             }
         }
-        if tally {
-            last = Ledger::of(&engine);
-            let err = last.relative_error(&first);
-            max_err = max_err.max(err);
+        if check {
+            let now = Ledger::of(&engine);
+            let err = now.relative_error(&first);
             if !err.is_finite() || err > tolerance {
                 let i = engine
                     .sys
@@ -228,11 +229,15 @@ fn integrate(
                     r.dt,
                 ));
             }
-            thermo::write_row(&mut thermo_out, &last, &first).map_err(io_err("thermo.tsv"))?;
-            bar.set_message(format!(
-                "ledger ΔE/E {err:.2e}  bonds broken {}",
-                last.breaks
-            ));
+            if tally {
+                last = now;
+                max_err = max_err.max(err);
+                thermo::write_row(&mut thermo_out, &last, &first).map_err(io_err("thermo.tsv"))?;
+                bar.set_message(format!(
+                    "ledger ΔE/E {err:.2e}  bonds broken {}",
+                    last.breaks
+                ));
+            }
         }
         if let Some(d) = dump_out.as_mut().filter(|_| dump_now) {
             dump::write_frame(d, step, &engine.sys).map_err(io_err("dump.lammpstrj"))?;

@@ -233,3 +233,25 @@ fn command_line_refuses_warns_and_stops() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A blow-up between thermo rows is caught at the next dump frame, before the frame is
+/// written: two particles 0.8σ apart closing at 100 σ/τ at dt = 0.05 (forced), thermo
+/// only at the end (step 400), a dump every 3 steps.
+#[test]
+fn a_blow_up_is_caught_before_the_next_dump_frame() {
+    let scene = Scene::from_toml(
+        r#"
+name = "dump-check"
+run = { dt = 0.05, steps = 400, thermo_every = 1000, dump_every = 3 }
+[[body]]
+name = "pair"
+shape = { kind = "points", positions = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.8]], velocities = [[0.0, 0.0, 50.0], [0.0, 0.0, -50.0]] }
+"#,
+        "dump-check scene",
+    )
+    .unwrap();
+    let out = out_dir("dump-check");
+    let msg = run(&scene, &out, &opts(true)).unwrap_err().to_string();
+    assert!(msg.starts_with("blow-up at step 3, particle "), "{msg}");
+    assert!(!out.exists());
+}

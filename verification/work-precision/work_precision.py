@@ -174,8 +174,10 @@ def plot(results):
         axes[1].loglog(w, [r["max_err"] for r in rows], label=f"{name}, max", **style[name])
         axes[1].loglog(w, [r["rms_err"] for r in rows], label=f"{name}, RMS", alpha=0.6, markerfacecolor="none", **style[name])
         for r in rows:
-            axes[0].annotate(f"dt={r['dt']:g}", (r["wall"], r["drift"]), fontsize=7, xytext=(3, 3), textcoords="offset points")
-    axes[0].set(xlabel="wall-clock time (s)", ylabel="ledger drift max |E − E₀| / |E₀|", title="Energy ledger")
+            below = name != "hvi-dem"
+            axes[0].annotate(f"{r['dt']:g}", (r["wall"], r["drift"]), fontsize=7, color=style[name]["color"],
+                             xytext=(4, -9 if below else 3), textcoords="offset points")
+    axes[0].set(xlabel="wall-clock time (s)", ylabel="ledger drift max |E − E₀| / |E₀|", title="Energy ledger (points labelled with dt)")
     axes[1].set(xlabel="wall-clock time (s)", ylabel="|x − x_ref| at t = 2 τ (σ)", title=f"Trajectory vs dt = {REF_DT:g} reference")
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)

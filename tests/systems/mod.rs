@@ -1,13 +1,16 @@
 //! Scene builders and run helpers shared by the verification tests.
+// Each test file uses a different part of this module.
 #![allow(dead_code)]
 
 use hvi_dem::build::Shape;
-use hvi_dem::integrate::{Breaking, Engine};
+use hvi_dem::integrate::Engine;
 use hvi_dem::ledger::Ledger;
 use hvi_dem::model::{BreakRule, Material};
 use hvi_dem::scene::{Body, BreakingSpec, RunSpec, Scene};
 use hvi_dem::stability::{effective_relative_speed, stability, Stability};
 use nalgebra::Vector3;
+
+pub mod convergence;
 
 /// One body of a random test system.
 #[derive(Debug, Clone)]
@@ -19,13 +22,6 @@ pub enum Piece {
 }
 
 impl Piece {
-    pub fn count(&self) -> usize {
-        match self {
-            Piece::Block(n) => (n[0] * n[1] * n[2]) as usize,
-            Piece::Pair { .. } => 2,
-        }
-    }
-
     /// Half extent along z (σ) for lattice spacing `a`.
     fn half_height(&self, a: f64) -> f64 {
         match self {
@@ -171,9 +167,3 @@ pub fn break_defect(engine: &Engine, before: &[Vector3<f64>], first_new: usize) 
         })
         .sum()
 }
-
-/// Breaking settings of `engine`, for messages.
-pub fn breaking_of(engine: &Engine) -> Option<Breaking> {
-    engine.breaking()
-}
-pub mod convergence;

@@ -9,8 +9,10 @@ use hvi_dem::model::{BreakRule, Material};
 use hvi_dem::scene::{Body, BreakingSpec, RunSpec, Scene};
 use hvi_dem::stability::{effective_relative_speed, stability, Stability};
 use nalgebra::Vector3;
+use rand::Rng;
 
 pub mod convergence;
+pub mod ledger;
 
 /// One body of a random test system.
 #[derive(Debug, Clone)]
@@ -65,6 +67,47 @@ pub struct Case {
 }
 
 impl Case {
+    /// A case drawn from the same ranges as the proptest strategy in
+    /// tests/energy_proptest.rs, for scans with many more cases.
+    pub fn sample(rng: &mut impl Rng) -> Case {
+        let pieces = (0..rng.random_range(1..=2))
+            .map(|_| {
+                if rng.random_bool(0.5) {
+                    Piece::Block([
+                        rng.random_range(1..=6),
+                        rng.random_range(1..=6),
+                        rng.random_range(1..=6),
+                    ])
+                } else {
+                    Piece::Pair {
+                        r: rng.random_range(0.9..1.45),
+                        bonded: rng.random_bool(0.5),
+                    }
+                }
+            })
+            .collect();
+        Case {
+            pieces,
+            gap: rng.random_range(0.0..0.5),
+            offset: [rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0)],
+            v_rel: rng.random_range(0.0..=50.0),
+            kappa: 10f64.powf(rng.random_range(0.0..=4.0)),
+            temperature: if rng.random_bool(0.5) {
+                0.0
+            } else {
+                rng.random_range(0.0..=1.0)
+            },
+            r_cut_frac: rng.random_range(0.001..=1.0),
+            rule: if rng.random_bool(0.5) {
+                BreakRule::Lammps
+            } else {
+                BreakRule::All
+            },
+            dt_frac: rng.random_range(0.1..1.0),
+            seed: rng.random(),
+        }
+    }
+
     pub fn material(&self) -> Material {
         Material {
             kappa: self.kappa,

@@ -15,9 +15,11 @@
 //! is conserved to the integrator's O(dt²).
 //!
 //! Units are reduced (σ, ε, m, τ = σ·sqrt(m/ε)). Data flows one way:
-//! scene → build → state → step (repeat) → ledger → output.
+//! scene → build → state → step (repeat) → ledger / analysis → output.
 
+pub mod analysis;
 pub mod build;
+pub mod calibrate;
 pub mod error;
 pub mod forces;
 pub mod integrate;
@@ -28,4 +30,6 @@ pub mod neighbor;
 pub mod run;
 pub mod scene;
 pub mod stability;
+pub mod sweep;
 pub mod system;
+pub mod units;

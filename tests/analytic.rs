@@ -20,6 +20,7 @@ fn pair_engine(
     let scene = Scene {
         name: "pair".into(),
         seed: 0,
+        units: None,
         material: Material {
             kappa,
             ..Default::default()
@@ -43,6 +44,7 @@ fn pair_engine(
             center: [0.0; 3],
             velocity: [0.0; 3],
             temperature: 0.0,
+            velocity_km_s: None,
         }],
     };
     let sys = scene.build().expect("valid pair");

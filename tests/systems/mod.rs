@@ -139,11 +139,13 @@ impl Case {
                 center,
                 velocity,
                 temperature: self.temperature,
+                velocity_km_s: None,
             });
         }
         Scene {
             name: "proptest".into(),
             seed: self.seed,
+            units: None,
             material: self.material(),
             breaking: breaking.then(|| BreakingSpec {
                 r_cut: self.r_cut(),

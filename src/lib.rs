@@ -20,6 +20,7 @@
 pub mod analysis;
 pub mod build;
 pub mod calibrate;
+pub mod compare;
 pub mod error;
 pub mod forces;
 pub mod integrate;

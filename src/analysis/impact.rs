@@ -81,7 +81,7 @@ impl Impact {
             Shape::Disc { layers, .. } | Shape::Slab { layers, .. } => *layers as f64 * a,
             Shape::Block { nz, .. } => *nz as f64 * a,
             Shape::Sphere { diameter } | Shape::Cylinder { diameter, .. } => diameter * a,
-            Shape::Points { .. } => a,
+            Shape::Points { .. } | Shape::LammpsData { .. } => a,
         };
         if n.z.abs() < 1e-9 {
             return Err(Error::field(

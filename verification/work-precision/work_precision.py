@@ -4,7 +4,7 @@ hvi-dem and for LAMMPS on identical decks.
 For each dt in DTS both codes integrate impact.toml to the same horizon (2 τ) with the
 same thermo interval; we record
   - wall-clock seconds of the whole process (`hvi-dem run`, `lmp -in in.lammps`),
-    the fastest of REPEATS runs (the machine is shared and noisy);
+    the fastest of REPEATS runs, interleaved over all points (the machine is shared);
   - ledger drift: max over thermo rows of |E − E₀|/|E₀|, E = kinetic + contact + bond +
     broken-bond energy (for LAMMPS from lammps_ledger.py, which books the broken-bond
     energy LAMMPS does not tally);
@@ -30,7 +30,7 @@ DTS = [0.008, 0.004, 0.002, 0.001, 0.0005, 0.00025]
 REF_DT = DTS[-1] / 16
 HORIZON = 2.0  # τ
 THERMO_DT = 0.04  # τ between ledger samples
-REPEATS = 5
+REPEATS = 7
 
 
 def lammps_venv():
@@ -92,13 +92,14 @@ def hvi_run(dt, repeats=REPEATS):
     tag.mkdir(parents=True, exist_ok=True)
     text, steps, _ = scene_text(dt)
     (tag / "scene.toml").write_text(text)
-    wall = timed([BIN, "run", tag / "scene.toml", "--out", tag / "out", "--force"], repeats=repeats)
+    cmd = dict(cmd=[BIN, "run", tag / "scene.toml", "--out", tag / "out", "--force"])
+    wall = timed(**cmd, repeats=repeats)
     rows = (tag / "out" / "thermo.tsv").read_text().splitlines()
     col = rows[0].split("\t").index("rel_error")
     drift = max(float(r.split("\t")[col]) for r in rows[1:])
     summary = json.loads((tag / "out" / "summary.json").read_text())
     return dict(dt=dt, steps=steps, wall=wall, drift=drift, breaks=summary["bonds_broken"],
-                frame=last_frame(tag / "out" / "dump.lammpstrj"))
+                frame=last_frame(tag / "out" / "dump.lammpstrj"), timing=cmd)
 
 
 def lammps_run(dt, venv, repeats=REPEATS, ledger=True):
@@ -109,8 +110,9 @@ def lammps_run(dt, venv, repeats=REPEATS, ledger=True):
     deck = tag / "deck"
     subprocess.run([BIN, "deck", tag / "scene.toml", "--out", deck], check=True, capture_output=True)
     env = dict(os.environ, LD_LIBRARY_PATH=str(venv / "lib"))
-    wall = timed([lmp_binary(venv), "-in", "in.lammps", "-log", "log.lammps", "-screen", "none"], cwd=deck, env=env, repeats=repeats)
-    row = dict(dt=dt, steps=steps, wall=wall, frame=last_frame(deck / "dump.lammpstrj"))
+    cmd = dict(cmd=[lmp_binary(venv), "-in", "in.lammps", "-log", "log.lammps", "-screen", "none"], cwd=deck, env=env)
+    wall = timed(**cmd, repeats=repeats)
+    row = dict(dt=dt, steps=steps, wall=wall, frame=last_frame(deck / "dump.lammpstrj"), timing=cmd)
     if ledger:
         p = subprocess.run([venv / "bin" / "python", HERE / "lammps_ledger.py", deck, str(thermo)], env=env,
                            capture_output=True, text=True, check=True)
@@ -139,14 +141,23 @@ def main():
         ref = go(REF_DT, repeats=1) if name == "hvi-dem" else go(REF_DT, repeats=1, ledger=False)
         rows = []
         for dt in DTS:
-            r = go(dt)
+            r = go(dt, repeats=1)
             r["max_err"], r["rms_err"] = trajectory_error(r["frame"], ref["frame"])
-            print(f"{name} dt={dt:g}: wall {r['wall']:.3f} s, drift {r['drift']:.3e}, max |Δx| {r['max_err']:.3e}, rms {r['rms_err']:.3e}, breaks {r['breaks']}", file=sys.stderr)
+            print(f"{name} dt={dt:g}: drift {r['drift']:.3e}, max |Δx| {r['max_err']:.3e}, rms {r['rms_err']:.3e}, breaks {r['breaks']}", file=sys.stderr)
             rows.append(r)
         results[name] = (rows, ref)
+    # Timing passes interleaved over every (code, dt), so a burst of load on the shared
+    # machine spreads over all points instead of spoiling one; the fastest run counts.
+    for _ in range(REPEATS - 1):
+        for rows, _ in results.values():
+            for r in rows:
+                r["wall"] = min(r["wall"], timed(**r["timing"], repeats=1))
+    for name, (rows, _) in results.items():
+        for r in rows:
+            print(f"{name} dt={r['dt']:g}: wall {r['wall']:.3f} s", file=sys.stderr)
     lines = [
         "# work-precision: verification/work-precision/impact.toml (2712 particles, 7244 bonds), horizon 2 tau, ledger sampled every 0.04 tau",
-        f"# trajectory error at the horizon against the same code at dt = {REF_DT:g} (smallest dt / 16); wall = fastest of {REPEATS} whole-process runs",
+        f"# trajectory error at the horizon against the same code at dt = {REF_DT:g} (smallest dt / 16); wall = fastest of {REPEATS} whole-process runs, interleaved",
         "code\tdt\tsteps\twall_s\tledger_drift\tmax_traj_error\trms_traj_error\tbreaks",
     ]
     for name, (rows, _) in results.items():
@@ -166,6 +177,7 @@ def plot(results):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
     style = {"hvi-dem": dict(marker="o", color="C0"), "LAMMPS": dict(marker="s", color="C1", linestyle="--")}
     for name, (rows, _) in results.items():
@@ -180,6 +192,7 @@ def plot(results):
     axes[0].set(xlabel="wall-clock time (s)", ylabel="ledger drift max |E − E₀| / |E₀|", title="Energy ledger (points labelled with dt)")
     axes[1].set(xlabel="wall-clock time (s)", ylabel="|x − x_ref| at t = 2 τ (σ)", title=f"Trajectory vs dt = {REF_DT:g} reference")
     for ax in axes:
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle("Work–precision, canonical impact (2712 particles, 2 τ)")

@@ -164,6 +164,9 @@ def main():
         for r in rows:
             lines.append(f"{name}\t{r['dt']:g}\t{r['steps']}\t{r['wall']:.4f}\t{r['drift']:.4e}\t{r['max_err']:.4e}\t{r['rms_err']:.4e}\t{r['breaks']}")
     if "LAMMPS" in results:
+        version = (WORK / f"lammps-{DTS[0]:g}" / "deck" / "log.lammps").read_text().splitlines()[0]
+        shown = venv.relative_to(ROOT) if venv.is_relative_to(ROOT) else venv
+        lines.append(f"# LAMMPS: {version.strip()}, serial, from {shown}")
         a, b = results["hvi-dem"][1]["frame"], results["LAMMPS"][1]["frame"]
         lines.append(f"# the two references (hvi-dem and LAMMPS at dt = {REF_DT:g}) differ by max |dx| {trajectory_error(a, b)[0]:.3e}")
     else:
@@ -193,6 +196,7 @@ def plot(results):
     axes[1].set(xlabel="wall-clock time (s)", ylabel="|x − x_ref| at t = 2 τ (σ)", title=f"Trajectory vs dt = {REF_DT:g} reference")
     for ax in axes:
         ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        ax.set_xticks([0.1, 0.2, 0.5, 1, 2, 5], ["0.1", "0.2", "0.5", "1", "2", "5"])
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle("Work–precision, canonical impact (2712 particles, 2 τ)")

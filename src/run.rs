@@ -213,8 +213,6 @@ fn integrate(
                     r.dt,
                 ));
             }
-        }
-        if check {
             let now = Ledger::of(&engine);
             let err = now.relative_error(&first);
             if !err.is_finite() || err > tolerance {

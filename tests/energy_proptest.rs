@@ -7,7 +7,8 @@
 //! rule. dt is a random fraction (0.1–1) of the accuracy bound `0.3/ω_max` of
 //! `hvi_dem::stability`, with ω_max from the effective relative speed.
 //!
-//! Case counts (`CASES_*` below) keep this file to a few seconds.
+//! The bounds, and the code that measures a run against them, are in
+//! tests/systems/ledger.rs. Case counts (`CASES_*` below) keep this file to a few seconds.
 
 mod systems;
 

@@ -13,7 +13,7 @@ use hvi_dem::error::Error;
 use hvi_dem::io::lammps;
 use hvi_dem::run::{resume, run, run_folder, RunOptions, Summary};
 use hvi_dem::scene::{memory_estimate, Scene, DEFAULT_SCENE};
-use hvi_dem::stability::{fastest_relative_speed, stability};
+use hvi_dem::stability::{effective_relative_speed, stability};
 
 /// Print a line to stdout. A closed pipe (`hvi-dem check x | head -1`) ends the program
 /// quietly instead of panicking; any other write error is reported.
@@ -232,7 +232,10 @@ fn dispatch(command: Command) -> Result<(), Error> {
         Command::Check { scene } => {
             let scene = Scene::load(&scene)?;
             let sys = scene.build()?;
-            let st = stability(&scene.material, fastest_relative_speed(&sys.vel));
+            let st = stability(
+                &scene.material,
+                effective_relative_speed(&scene.material, &sys),
+            );
             let dt = scene.run.dt;
             say!(
                 "scene {}: {} particles, {} bonds, {} bodies",

@@ -28,7 +28,7 @@ use crate::io::atomic::{self, Stream};
 use crate::io::{dump, thermo};
 use crate::ledger::Ledger;
 use crate::scene::Scene;
-use crate::stability::{fastest_relative_speed, stability, Stability};
+use crate::stability::{effective_relative_speed, stability, Stability};
 
 /// How a run is carried out, beyond the scene.
 #[derive(Debug, Clone, Default)]
@@ -85,7 +85,10 @@ pub struct Summary {
 /// anything is written.
 pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Error> {
     let sys = scene.build()?;
-    let stab = stability(&scene.material, fastest_relative_speed(&sys.vel));
+    let stab = stability(
+        &scene.material,
+        effective_relative_speed(&scene.material, &sys),
+    );
     let dt = scene.run.dt;
     if dt > stab.dt_hard && !opts.force_dt {
         return Err(Error::field(
@@ -99,8 +102,18 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
             ),
         ));
     }
-    if dt > stab.dt_accurate {
-        eprintln!("warning: run.dt = {dt} is above the accuracy bound {:.3e}; expect ledger error above 1e-3", stab.dt_accurate);
+    if dt > stab.dt_hard {
+        eprintln!(
+            "warning: run.dt = {dt} is above the stability bound {:.3e} (forced); expect a blow-up",
+            stab.dt_hard
+        );
+    } else if dt > stab.dt_accurate {
+        let dtw = dt * stab.omega_bond.max(stab.omega_contact);
+        eprintln!(
+            "warning: run.dt = {dt} is above the accuracy bound {:.3e}; expect ledger errors up to (dt·ω_max)²/4 = {:.1e} of the internal energy",
+            stab.dt_accurate,
+            0.25 * dtw * dtw
+        );
     }
     let staging = prepare_output(out, opts.overwrite)?;
     let started = Instant::now();
@@ -165,7 +178,10 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
     let shown = path.display().to_string();
     let scene = Scene::from_toml(&ck.scene, &shown)?;
     let mut sys = scene.build()?;
-    let stab = stability(&scene.material, fastest_relative_speed(&sys.vel));
+    let stab = stability(
+        &scene.material,
+        effective_relative_speed(&scene.material, &sys),
+    );
     if sys.len() != ck.pos.len() || ck.step > scene.steps() {
         return Err(Error::Input(format!(
             "{shown}: holds {} particles at step {}, but its scene builds {} particles and runs {} steps; the checkpoint does not belong to this scene",
@@ -323,9 +339,14 @@ impl Job<'_> {
         let tolerance = 0.05;
         for step in engine.step + 1..=steps {
             let tally = step % r.thermo_every == 0 || step == steps;
-            engine.step(tally);
+            let dump_now = r.dump_every > 0 && step % r.dump_every == 0;
+            // Every step that writes output is checked first, so no output holds a
+            // non-finite value or a state past a ledger jump (NaN propagates, so a blow-up
+            // between outputs is caught at the next one).
+            let check = tally || dump_now;
+            engine.step(check);
             let output_clock = Instant::now();
-            if tally {
+            if check {
                 if let Some((i, what)) = engine.first_non_finite() {
                     return Err(self.failed(blow_up(
                         step,
@@ -335,9 +356,8 @@ impl Job<'_> {
                         dt,
                     )));
                 }
-                p.last = Ledger::of(&engine);
-                let err = p.last.relative_error(&p.first);
-                p.max_err = p.max_err.max(err);
+                let now = Ledger::of(&engine);
+                let err = now.relative_error(&p.first);
                 if !err.is_finite() || err > tolerance {
                     let i = engine
                         .sys
@@ -356,21 +376,23 @@ impl Job<'_> {
                         dt,
                     )));
                 }
-                let (last, first) = (p.last, p.first);
-                files
-                    .thermo
-                    .put(|w| thermo::write_row(w, &last, &first))
-                    .map_err(|e| written(e, &p, step))?;
-                bar.set_message(format!(
-                    "ledger ΔE/E {err:.2e}  bonds broken {}",
-                    p.last.breaks
-                ));
-            }
-            if let Some(d) = files.dump.as_mut() {
-                if step % r.dump_every == 0 {
-                    d.put(|w| dump::write_frame(w, step, &engine.sys))
+                if tally {
+                    p.last = now;
+                    p.max_err = p.max_err.max(err);
+                    let first = p.first;
+                    files
+                        .thermo
+                        .put(|w| thermo::write_row(w, &now, &first))
                         .map_err(|e| written(e, &p, step))?;
+                    bar.set_message(format!(
+                        "ledger ΔE/E {err:.2e}  bonds broken {}",
+                        now.breaks
+                    ));
                 }
+            }
+            if let Some(d) = files.dump.as_mut().filter(|_| dump_now) {
+                d.put(|w| dump::write_frame(w, step, &engine.sys))
+                    .map_err(|e| written(e, &p, step))?;
             }
             if step % 64 == 0 {
                 bar.set_position(step);

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates table.tsv and work-precision.png: builds hvi-dem, installs matplotlib into
 # target/plot-venv on first use, and runs the sweep (LAMMPS from $LAMMPS_VENV,
-# target/lammps-venv or /tmp/lmpvenv/v).
+# or target/lammps-venv, which `cargo test --release` creates).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release --quiet

@@ -34,7 +34,7 @@ REPEATS = 7
 
 
 def lammps_venv():
-    for v in [os.environ.get("LAMMPS_VENV"), ROOT / "target" / "lammps-venv", "/tmp/lmpvenv/v"]:
+    for v in [os.environ.get("LAMMPS_VENV"), ROOT / "target" / "lammps-venv"]:
         if v and (pathlib.Path(v) / "bin" / "lmp").exists():
             return pathlib.Path(v)
     return None

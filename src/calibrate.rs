@@ -106,10 +106,8 @@ impl CalibrationSpec {
     /// Read and check a calibration file.
     pub fn load(path: &Path) -> Result<(CalibrationSpec, Scene), Error> {
         let shown = path.display();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::Input(format!("{shown}: cannot read: {e}")))?;
-        let spec: CalibrationSpec = toml::from_str(&text)
-            .map_err(|e| Error::Input(format!("{shown}: {}", e.message().replace('\n', " "))))?;
+        let text = crate::io::input::read_text(path, "calibration")?;
+        let spec: CalibrationSpec = crate::io::input::parse_toml(&text, &shown.to_string())?;
         let bad = |m: String| Err(Error::Input(format!("{shown}: {m}")));
         if spec.max_runs == 0 {
             return bad("max_runs = 0: allow at least one run".into());
@@ -141,10 +139,7 @@ impl CalibrationSpec {
                 return bad(format!("bounds.{k} = [{lo}, {hi}]: need 0 < low < high"));
             }
         }
-        let base = match &spec.base {
-            Some(b) => Scene::load(&path.parent().unwrap_or(Path::new(".")).join(b))?,
-            None => Scene::default_scene(),
-        };
+        let base = Scene::base_of(path, spec.base.as_deref())?;
         Ok((spec, base))
     }
 

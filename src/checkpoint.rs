@@ -27,6 +27,8 @@
 //! bit for bit. Scratch of the breaking rule is reset after every check and holds nothing;
 //! the random generator only seeds the initial velocities, so it has no state to save.
 
+use std::borrow::Cow;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
@@ -44,9 +46,10 @@ pub const VERSION: u32 = 1;
 /// Bytes before the payload: magic, version, payload length.
 const HEADER: usize = 8 + 4 + 8;
 
-/// The saved state of a run at `step`.
+/// The saved state of a run at `step`. The large arrays are borrowed from the running
+/// engine when writing (no copy of the state is made) and owned when read back.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Checkpoint {
+pub struct Checkpoint<'a> {
     /// The scene, as TOML.
     pub scene: String,
     /// Steps taken.
@@ -68,86 +71,138 @@ pub struct Checkpoint {
     /// Ledger of the last thermo row.
     pub last: Ledger,
     /// Positions (σ), velocities (σ/τ) and forces (ε/σ) at `step`.
-    pub pos: Vec<Vector3<f64>>,
-    pub vel: Vec<Vector3<f64>>,
-    pub force: Vec<Vector3<f64>>,
+    pub pos: Cow<'a, [Vector3<f64>]>,
+    pub vel: Cow<'a, [Vector3<f64>]>,
+    pub force: Cow<'a, [Vector3<f64>]>,
     /// Positions at the last neighbour-list build (σ).
-    pub at_build: Vec<Vector3<f64>>,
+    pub at_build: Cow<'a, [Vector3<f64>]>,
     /// Intact bonds, in storage order.
-    pub bonds: Vec<BondPair>,
+    pub bonds: Cow<'a, [BondPair]>,
     /// Broken bonds, in the order they broke.
-    pub broken: Vec<BrokenBond>,
+    pub broken: Cow<'a, [BrokenBond]>,
 }
 
 /// FNV-1a, 64 bit: `h = (h XOR byte) · 0x100000001b3`, from `0xcbf29ce484222325`.
 pub fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
-    })
+    fnv1a_from(0xcbf2_9ce4_8422_2325, bytes)
 }
 
-impl Checkpoint {
+/// FNV-1a continued from hash `h` over `bytes`.
+fn fnv1a_from(h: u64, bytes: &[u8]) -> u64 {
+    bytes
+        .iter()
+        .fold(h, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// A writer that passes bytes on to `inner` while hashing (FNV-1a) and counting them.
+struct Hashing<W: Write> {
+    inner: W,
+    hash: u64,
+    len: u64,
+}
+
+impl<W: Write> Hashing<W> {
+    fn new(inner: W) -> Self {
+        Hashing {
+            inner,
+            hash: fnv1a(&[]),
+            len: 0,
+        }
+    }
+}
+
+impl<W: Write> Write for Hashing<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.hash = fnv1a_from(self.hash, &buf[..n]);
+        self.len += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+impl Checkpoint<'_> {
     /// The checkpoint as bytes, checksum included.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut p = Vec::with_capacity(64 + self.pos.len() * 100 + self.bonds.len() * 8);
-        let u64s = |p: &mut Vec<u8>, v: u64| p.extend_from_slice(&v.to_le_bytes());
-        let f64s = |p: &mut Vec<u8>, v: f64| p.extend_from_slice(&v.to_bits().to_le_bytes());
-        let vecs = |p: &mut Vec<u8>, v: &[Vector3<f64>]| {
-            u64s(p, v.len() as u64);
-            for x in v {
-                x.iter().for_each(|c| f64s(p, *c));
-            }
-        };
-        let ledger = |p: &mut Vec<u8>, l: &Ledger| {
-            u64s(p, l.step);
-            for v in [l.time, l.kinetic, l.contact, l.bond, l.broken, l.total] {
-                f64s(p, v);
-            }
-            l.momentum.iter().for_each(|c| f64s(p, *c));
-            u64s(p, l.bonds as u64);
-            u64s(p, l.breaks as u64);
-        };
-        u64s(&mut p, self.scene.len() as u64);
-        p.extend_from_slice(self.scene.as_bytes());
-        u64s(&mut p, self.step);
-        u64s(&mut p, self.bonds_initial);
-        u64s(&mut p, self.builds);
-        f64s(&mut p, self.max_err);
-        f64s(&mut p, self.wall_seconds);
-        u64s(&mut p, self.thermo_len);
-        u64s(&mut p, self.dump_len);
-        ledger(&mut p, &self.first);
-        ledger(&mut p, &self.last);
-        vecs(&mut p, &self.pos);
-        vecs(&mut p, &self.vel);
-        vecs(&mut p, &self.force);
-        vecs(&mut p, &self.at_build);
-        u64s(&mut p, self.bonds.len() as u64);
-        for b in &self.bonds {
-            p.extend_from_slice(&b.i.to_le_bytes());
-            p.extend_from_slice(&b.j.to_le_bytes());
-        }
-        u64s(&mut p, self.broken.len() as u64);
-        for b in &self.broken {
-            p.extend_from_slice(&b.bond.i.to_le_bytes());
-            p.extend_from_slice(&b.bond.j.to_le_bytes());
-            u64s(&mut p, b.step);
-            f64s(&mut p, b.length);
-            f64s(&mut p, b.energy);
-        }
-        let mut out = Vec::with_capacity(HEADER + p.len() + 8);
-        out.extend_from_slice(MAGIC);
-        out.extend_from_slice(&VERSION.to_le_bytes());
-        out.extend_from_slice(&(p.len() as u64).to_le_bytes());
-        out.extend_from_slice(&p);
-        let sum = fnv1a(&out);
-        out.extend_from_slice(&sum.to_le_bytes());
+        let mut out = Vec::new();
+        self.write_to(&mut out).expect("writing to memory");
         out
+    }
+
+    /// Write the checkpoint to `w`: header (magic, version, payload length), payload, and
+    /// the FNV-1a checksum of all that. Streamed, so saving a large state needs no second
+    /// copy of it in memory; the payload is encoded twice, first only to count its bytes.
+    pub fn write_to(&self, w: &mut impl Write) -> std::io::Result<()> {
+        let mut counted = Hashing::new(std::io::sink());
+        self.payload(&mut counted)?;
+        let mut out = Hashing::new(w);
+        out.write_all(MAGIC)?;
+        out.write_all(&VERSION.to_le_bytes())?;
+        out.write_all(&counted.len.to_le_bytes())?;
+        self.payload(&mut out)?;
+        let sum = out.hash;
+        out.inner.write_all(&sum.to_le_bytes())
+    }
+
+    fn payload(&self, p: &mut impl Write) -> std::io::Result<()> {
+        fn u64s(p: &mut impl Write, v: u64) -> std::io::Result<()> {
+            p.write_all(&v.to_le_bytes())
+        }
+        fn f64s(p: &mut impl Write, v: f64) -> std::io::Result<()> {
+            p.write_all(&v.to_bits().to_le_bytes())
+        }
+        fn vecs(p: &mut impl Write, v: &[Vector3<f64>]) -> std::io::Result<()> {
+            u64s(p, v.len() as u64)?;
+            v.iter()
+                .flat_map(|x| x.iter())
+                .try_for_each(|c| f64s(p, *c))
+        }
+        fn ledger(p: &mut impl Write, l: &Ledger) -> std::io::Result<()> {
+            u64s(p, l.step)?;
+            for v in [l.time, l.kinetic, l.contact, l.bond, l.broken, l.total] {
+                f64s(p, v)?;
+            }
+            l.momentum.iter().try_for_each(|c| f64s(p, *c))?;
+            u64s(p, l.bonds as u64)?;
+            u64s(p, l.breaks as u64)
+        }
+        u64s(p, self.scene.len() as u64)?;
+        p.write_all(self.scene.as_bytes())?;
+        u64s(p, self.step)?;
+        u64s(p, self.bonds_initial)?;
+        u64s(p, self.builds)?;
+        f64s(p, self.max_err)?;
+        f64s(p, self.wall_seconds)?;
+        u64s(p, self.thermo_len)?;
+        u64s(p, self.dump_len)?;
+        ledger(p, &self.first)?;
+        ledger(p, &self.last)?;
+        vecs(p, &self.pos)?;
+        vecs(p, &self.vel)?;
+        vecs(p, &self.force)?;
+        vecs(p, &self.at_build)?;
+        u64s(p, self.bonds.len() as u64)?;
+        for b in self.bonds.iter() {
+            p.write_all(&b.i.to_le_bytes())?;
+            p.write_all(&b.j.to_le_bytes())?;
+        }
+        u64s(p, self.broken.len() as u64)?;
+        for b in self.broken.iter() {
+            p.write_all(&b.bond.i.to_le_bytes())?;
+            p.write_all(&b.bond.j.to_le_bytes())?;
+            u64s(p, b.step)?;
+            f64s(p, b.length)?;
+            f64s(p, b.energy)?;
+        }
+        Ok(())
     }
 
     /// Read a checkpoint back; the error says what is wrong with it (not a checkpoint,
     /// another version, truncated, corrupt).
-    pub fn from_bytes(bytes: &[u8]) -> Result<Checkpoint, String> {
+    pub fn from_bytes(bytes: &[u8]) -> Result<Checkpoint<'static>, String> {
         if bytes.len() < 8 || &bytes[..8] != MAGIC {
             return Err("not a checkpoint (no HVIDEMCK header)".into());
         }
@@ -255,12 +310,12 @@ impl Checkpoint {
             dump_len,
             first,
             last,
-            pos,
-            vel,
-            force,
-            at_build,
-            bonds,
-            broken,
+            pos: pos.into(),
+            vel: vel.into(),
+            force: force.into(),
+            at_build: at_build.into(),
+            bonds: bonds.into(),
+            broken: broken.into(),
         })
     }
 }
@@ -336,7 +391,7 @@ pub fn save(run_dir: &Path, ck: &Checkpoint, keep: usize) -> Result<PathBuf, Err
     let dir = folder(run_dir);
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let p = path(run_dir, ck.step);
-    atomic::write(&p, &ck.to_bytes())?;
+    atomic::write_with(&p, |w| ck.write_to(w))?;
     for old in list(run_dir).into_iter().rev().skip(keep) {
         let _ = std::fs::remove_file(old);
     }
@@ -362,7 +417,7 @@ pub fn list(run_dir: &Path) -> Vec<PathBuf> {
 
 /// The newest checkpoint of `run_dir` that reads back whole. Each newer one refused is
 /// reported on stderr with its reason; when none is usable the error lists them all.
-pub fn latest(run_dir: &Path) -> Result<(PathBuf, Checkpoint), Error> {
+pub fn latest(run_dir: &Path) -> Result<(PathBuf, Checkpoint<'static>), Error> {
     let files = list(run_dir);
     if files.is_empty() {
         return Err(Error::Input(format!(
@@ -412,7 +467,7 @@ mod tests {
         }
     }
 
-    pub(crate) fn sample() -> Checkpoint {
+    pub(crate) fn sample() -> Checkpoint<'static> {
         let v = |a: f64| Vector3::new(a, -a / 3.0, a * 1e-17);
         Checkpoint {
             scene: "name = \"é\"\n".into(),
@@ -425,17 +480,18 @@ mod tests {
             dump_len: 0,
             first: ledger(0),
             last: ledger(1200),
-            pos: vec![v(1.0), v(2.0)],
-            vel: vec![v(0.1), v(-7.0)],
-            force: vec![v(1e10), v(-1e10)],
-            at_build: vec![v(0.9), v(2.1)],
-            bonds: vec![BondPair { i: 0, j: 1 }],
+            pos: vec![v(1.0), v(2.0)].into(),
+            vel: vec![v(0.1), v(-7.0)].into(),
+            force: vec![v(1e10), v(-1e10)].into(),
+            at_build: vec![v(0.9), v(2.1)].into(),
+            bonds: vec![BondPair { i: 0, j: 1 }].into(),
             broken: vec![BrokenBond {
                 bond: BondPair { i: 1, j: 0 },
                 step: 17,
                 length: 1.5000000000000002,
                 energy: 0.7,
-            }],
+            }]
+            .into(),
         }
     }
 

@@ -72,31 +72,9 @@ impl Engine {
         dt: f64,
         skin: f64,
     ) -> Self {
-        let contact = material.contact();
-        let bond = (!sys.bonds.is_empty() && material.kappa > 0.0).then(|| material.bond());
-        let breaking = if bond.is_some() { breaking } else { None };
-        let mut engine = Engine {
-            sys,
-            nl: NeighborList::new(contact.cutoff(), skin),
-            contact,
-            bond,
-            breaking,
-            dt,
-            step: 0,
-            potential: Potential::default(),
-            potential_step: 0,
-            times: StageTimes::default(),
-            nominations: Nominations::default(),
-            candidates: Vec::new(),
-            breaking_now: Vec::new(),
-        };
-        engine.nl.build(&engine.sys.pos);
-        engine
-            .sys
-            .force
-            .iter_mut()
-            .for_each(|f| *f = Vector3::zeros());
-        engine.compute_forces(true, false);
+        let mut engine = Engine::assemble(sys, material, breaking, dt, skin);
+        let pos = engine.sys.pos.clone();
+        engine.start(&pos);
         engine
     }
 
@@ -116,17 +94,51 @@ impl Engine {
         at_build: &[Vector3<f64>],
         builds: u64,
     ) -> Self {
-        let mut engine = Engine::new(sys, material, breaking, dt, skin);
-        engine.nl.build(at_build);
-        engine.nl.builds = builds;
+        let mut engine = Engine::assemble(sys, material, breaking, dt, skin);
         engine.step = step;
+        engine.start(at_build);
+        engine.nl.builds = builds;
         engine
-            .sys
+    }
+
+    /// The engine's parts, before any neighbour list or force exists. Only the terms the
+    /// scene needs are set up: no bonds, no bond term; no bond term, no breaking.
+    fn assemble(
+        sys: System,
+        material: &Material,
+        breaking: Option<Breaking>,
+        dt: f64,
+        skin: f64,
+    ) -> Self {
+        let contact = material.contact();
+        let bond = (!sys.bonds.is_empty() && material.kappa > 0.0).then(|| material.bond());
+        let breaking = if bond.is_some() { breaking } else { None };
+        Engine {
+            sys,
+            nl: NeighborList::new(contact.cutoff(), skin),
+            contact,
+            bond,
+            breaking,
+            dt,
+            step: 0,
+            potential: Potential::default(),
+            potential_step: 0,
+            times: StageTimes::default(),
+            nominations: Nominations::default(),
+            candidates: Vec::new(),
+            breaking_now: Vec::new(),
+        }
+    }
+
+    /// Build the neighbour list from `at_build` and evaluate forces and energies at the
+    /// current positions, with no break check (LAMMPS's setup does none either).
+    fn start(&mut self, at_build: &[Vector3<f64>]) {
+        self.nl.build(at_build);
+        self.sys
             .force
             .iter_mut()
             .for_each(|f| *f = Vector3::zeros());
-        engine.compute_forces(true, false);
-        engine
+        self.compute_forces(true, false);
     }
 
     /// One velocity-Verlet step, stage by stage as LAMMPS's `Verlet::run` orders them:

@@ -191,10 +191,10 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
             scene.steps()
         )));
     }
-    sys.pos = ck.pos;
-    sys.vel = ck.vel;
-    sys.bonds = ck.bonds;
-    sys.broken = ck.broken;
+    sys.pos = ck.pos.into_owned();
+    sys.vel = ck.vel.into_owned();
+    sys.bonds = ck.bonds.into_owned();
+    sys.broken = ck.broken.into_owned();
     let r = &scene.run;
     let engine = Engine::resume(
         sys,
@@ -473,12 +473,12 @@ impl Job<'_> {
             dump_len,
             first: p.first,
             last: p.last,
-            pos: s.pos.clone(),
-            vel: s.vel.clone(),
-            force: s.force.clone(),
-            at_build: engine.nl.positions_at_build().to_vec(),
-            bonds: s.bonds.clone(),
-            broken: s.broken.clone(),
+            pos: (&s.pos[..]).into(),
+            vel: (&s.vel[..]).into(),
+            force: (&s.force[..]).into(),
+            at_build: engine.nl.positions_at_build().into(),
+            bonds: (&s.bonds[..]).into(),
+            broken: (&s.broken[..]).into(),
         };
         checkpoint::save(&self.staging, &ck, 2)?;
         p.checkpoint = Some(engine.step);

@@ -131,16 +131,7 @@ impl Scene {
 
     /// As [`Scene::from_toml`], with the files the scene names resolved relative to `base`.
     pub fn from_toml_in(text: &str, origin: &str, base: &Path) -> Result<Scene, Error> {
-        let mut scene: Scene = toml::from_str(text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
-            let msg = e.message().replace('\n', " ");
-            match line {
-                Some(l) => Error::Input(format!("{origin}:{l}: {msg}")),
-                None => Error::Input(format!("{origin}: {msg}")),
-            }
-        })?;
+        let mut scene: Scene = crate::io::input::parse_toml(text, origin)?;
         crate::io::lammps::load_data_bodies(&mut scene, base)
             .map_err(|e| Error::Input(format!("{origin}: {e}")))?;
         scene
@@ -186,34 +177,21 @@ impl Scene {
 
     /// Read, parse and validate a scene file.
     pub fn load(path: &Path) -> Result<Scene, Error> {
-        let shown = path.display().to_string();
-        if path.is_dir() {
-            return Err(Error::Input(format!(
-                "{shown}: is a folder; give a scene file (.toml)"
-            )));
+        let text = crate::io::input::read_text(path, "scene")?;
+        Scene::from_toml_in(
+            &text,
+            &path.display().to_string(),
+            path.parent().unwrap_or(Path::new(".")),
+        )
+    }
+
+    /// The base scene a sweep or calibration file names: `base` resolved next to `file`,
+    /// or the embedded default scene when it names none.
+    pub fn base_of(file: &Path, base: Option<&Path>) -> Result<Scene, Error> {
+        match base {
+            Some(b) => Scene::load(&file.parent().unwrap_or(Path::new(".")).join(b)),
+            None => Ok(Scene::default_scene()),
         }
-        // Read at most `limit` bytes: a scene is text, and a device or a runaway file
-        // (/dev/zero) must not fill memory.
-        let limit: u64 = 1 << 28;
-        let mut bytes = Vec::new();
-        std::fs::File::open(path)
-            .and_then(|f| {
-                std::io::Read::read_to_end(&mut std::io::Read::take(f, limit + 1), &mut bytes)
-            })
-            .map_err(|e| Error::Input(format!("{shown}: cannot read: {e}")))?;
-        if bytes.len() as u64 > limit {
-            return Err(Error::Input(format!(
-                "{shown}: larger than {} MB; a scene is a short text file",
-                limit >> 20
-            )));
-        }
-        let text = String::from_utf8(bytes).map_err(|e| {
-            Error::Input(format!(
-                "{shown}: not UTF-8 text (bad byte at offset {}); save the scene as UTF-8",
-                e.utf8_error().valid_up_to()
-            ))
-        })?;
-        Scene::from_toml_in(&text, &shown, path.parent().unwrap_or(Path::new(".")))
     }
 
     /// The embedded default scene.

@@ -98,10 +98,8 @@ impl SweepSpec {
     /// Read a sweep file.
     pub fn load(path: &Path) -> Result<(SweepSpec, Scene), Error> {
         let shown = path.display();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::Input(format!("{shown}: cannot read: {e}")))?;
-        let spec: SweepSpec = toml::from_str(&text)
-            .map_err(|e| Error::Input(format!("{shown}: {}", e.message().replace('\n', " "))))?;
+        let text = crate::io::input::read_text(path, "sweep")?;
+        let spec: SweepSpec = crate::io::input::parse_toml(&text, &shown.to_string())?;
         if spec.name.trim().is_empty() || spec.name.contains(['/', '\\']) {
             return Err(Error::Input(format!(
                 "{shown}: name must be a non-empty name without slashes"
@@ -115,10 +113,7 @@ impl SweepSpec {
                 "{shown}: grid: give v0 (σ/τ) or v0_km_s, not both"
             )));
         }
-        let base = match &spec.base {
-            Some(b) => Scene::load(&path.parent().unwrap_or(Path::new(".")).join(b))?,
-            None => Scene::default_scene(),
-        };
+        let base = Scene::base_of(path, spec.base.as_deref())?;
         Impact::of(&base).map_err(|e| Error::Input(format!("{shown}: base scene: {e}")))?;
         Ok((spec, base))
     }

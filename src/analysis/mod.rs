@@ -24,15 +24,17 @@ use crate::error::Error;
 use crate::io::dump;
 use crate::scene::Scene;
 use crate::units::Units;
+use std::borrow::Cow;
 
 /// The state an analysis needs: 0-based particles with positions (σ), velocities (σ/τ),
-/// body indices and the intact bonds.
+/// body indices and the intact bonds. The arrays are borrowed from a running engine (no
+/// copy of the state at the end of a large run) or owned when read from a run folder.
 #[derive(Debug, Clone, Default)]
-pub struct Snapshot {
+pub struct Snapshot<'a> {
     pub step: u64,
-    pub pos: Vec<Vector3<f64>>,
-    pub vel: Vec<Vector3<f64>>,
-    pub body: Vec<u32>,
+    pub pos: Cow<'a, [Vector3<f64>]>,
+    pub vel: Cow<'a, [Vector3<f64>]>,
+    pub body: Cow<'a, [u32]>,
     pub bonds: Vec<[u32; 2]>,
 }
 
@@ -242,30 +244,31 @@ impl Analysis {
 
 /// Write the final state of a run: `final.lammpstrj` and `bonds.tsv` (1-based ids).
 pub fn write_final(dir: &Path, sys: &crate::system::System, step: u64) -> Result<(), Error> {
-    let mut w = Vec::new();
-    dump::write_frame(&mut w, step, sys).expect("writing to memory");
-    crate::io::atomic::write(&dir.join("final.lammpstrj"), &w)?;
-    let mut w = Vec::new();
-    writeln!(w, "# intact bonds at step {step}: id_i id_j").expect("writing to memory");
-    for b in &sys.bonds {
-        writeln!(w, "{} {}", b.i + 1, b.j + 1).expect("writing to memory");
-    }
-    crate::io::atomic::write(&dir.join("bonds.tsv"), &w)
+    crate::io::atomic::write_with(&dir.join("final.lammpstrj"), |w| {
+        dump::write_frame(w, step, sys)
+    })?;
+    crate::io::atomic::write_with(&dir.join("bonds.tsv"), |w| {
+        writeln!(w, "# intact bonds at step {step}: id_i id_j")?;
+        for b in &sys.bonds {
+            writeln!(w, "{} {}", b.i + 1, b.j + 1)?;
+        }
+        Ok(())
+    })
 }
 
 /// The snapshot of a snapshot's system (the engine's state).
-pub fn snapshot_of(sys: &crate::system::System, step: u64) -> Snapshot {
+pub fn snapshot_of(sys: &crate::system::System, step: u64) -> Snapshot<'_> {
     Snapshot {
         step,
-        pos: sys.pos.clone(),
-        vel: sys.vel.clone(),
-        body: sys.body.clone(),
+        pos: (&sys.pos[..]).into(),
+        vel: (&sys.vel[..]).into(),
+        body: (&sys.body[..]).into(),
         bonds: sys.bonds.iter().map(|b| [b.i, b.j]).collect(),
     }
 }
 
 /// Read a finished run folder: its scene and final snapshot.
-pub fn read_run(dir: &Path) -> Result<(Scene, Snapshot), Error> {
+pub fn read_run(dir: &Path) -> Result<(Scene, Snapshot<'static>), Error> {
     let shown = dir.display();
     if !dir.is_dir() {
         return Err(Error::Input(format!(
@@ -331,9 +334,24 @@ pub fn read_run(dir: &Path) -> Result<(Scene, Snapshot), Error> {
     }
     let snap = Snapshot {
         step: frame.step,
-        pos: frame.pos.iter().map(|&x| Vector3::from(x)).collect(),
-        vel: frame.vel.iter().map(|&v| Vector3::from(v)).collect(),
-        body: frame.types.iter().map(|&t| t.saturating_sub(1)).collect(),
+        pos: frame
+            .pos
+            .iter()
+            .map(|&x| Vector3::from(x))
+            .collect::<Vec<_>>()
+            .into(),
+        vel: frame
+            .vel
+            .iter()
+            .map(|&v| Vector3::from(v))
+            .collect::<Vec<_>>()
+            .into(),
+        body: frame
+            .types
+            .iter()
+            .map(|&t| t.saturating_sub(1))
+            .collect::<Vec<_>>()
+            .into(),
         bonds,
     };
     Ok((scene, snap))

@@ -11,10 +11,20 @@ use crate::error::Error;
 /// Write `bytes` to `path` atomically: into `.NAME.tmp` beside it, synced to disk, then
 /// renamed over `path`. A crash leaves either the old file or the new one, never a part.
 pub fn write(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    write_with(path, |w| w.write_all(bytes))
+}
+
+/// As [`write`], streaming: `fill` writes into the buffered temporary file, so a large file
+/// (a final dump) never has to sit in memory whole.
+pub fn write_with(
+    path: &Path,
+    fill: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
+) -> Result<(), Error> {
     let tmp = temporary(path);
-    let written = File::create(&tmp).and_then(|mut f| {
-        f.write_all(bytes)?;
-        f.sync_all()
+    let written = File::create(&tmp).and_then(|f| {
+        let mut w = BufWriter::with_capacity(1 << 20, f);
+        fill(&mut w)?;
+        w.into_inner().map_err(|e| e.into_error())?.sync_all()
     });
     if let Err(e) = written {
         let _ = fs::remove_file(&tmp);
@@ -28,7 +38,6 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     Ok(())
 }
 
-/// The temporary name `write` uses for `path`.
 pub fn temporary(path: &Path) -> PathBuf {
     let mut name = std::ffi::OsString::from(".");
     name.push(path.file_name().unwrap_or_default());

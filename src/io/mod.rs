@@ -2,6 +2,7 @@
 
 pub mod atomic;
 pub mod dump;
+pub mod input;
 pub mod lammps;
 pub mod thermo;
 

@@ -73,8 +73,7 @@ impl Engine {
         skin: f64,
     ) -> Self {
         let mut engine = Engine::assemble(sys, material, breaking, dt, skin);
-        let pos = engine.sys.pos.clone();
-        engine.start(&pos);
+        engine.start(None);
         engine
     }
 
@@ -96,7 +95,7 @@ impl Engine {
     ) -> Self {
         let mut engine = Engine::assemble(sys, material, breaking, dt, skin);
         engine.step = step;
-        engine.start(at_build);
+        engine.start(Some(at_build));
         engine.nl.builds = builds;
         engine
     }
@@ -130,10 +129,11 @@ impl Engine {
         }
     }
 
-    /// Build the neighbour list from `at_build` and evaluate forces and energies at the
-    /// current positions, with no break check (LAMMPS's setup does none either).
-    fn start(&mut self, at_build: &[Vector3<f64>]) {
-        self.nl.build(at_build);
+    /// Build the neighbour list from `at_build` (the current positions when `None`) and
+    /// evaluate forces and energies at the current positions, with no break check
+    /// (LAMMPS's setup does none either).
+    fn start(&mut self, at_build: Option<&[Vector3<f64>]>) {
+        self.nl.build(at_build.unwrap_or(&self.sys.pos));
         self.sys
             .force
             .iter_mut()

@@ -10,7 +10,7 @@ use clap::{Parser, Subcommand};
 
 use hvi_dem::compare;
 use hvi_dem::error::Error;
-use hvi_dem::io::lammps;
+use hvi_dem::io::deck as lammps;
 use hvi_dem::run::{resume, run, run_folder, RunOptions, Summary};
 use hvi_dem::scene::{memory_estimate, Scene, DEFAULT_SCENE};
 use hvi_dem::stability::{effective_relative_speed, stability};

@@ -132,7 +132,7 @@ impl Scene {
     /// As [`Scene::from_toml`], with the files the scene names resolved relative to `base`.
     pub fn from_toml_in(text: &str, origin: &str, base: &Path) -> Result<Scene, Error> {
         let mut scene: Scene = crate::io::input::parse_toml(text, origin)?;
-        crate::io::lammps::load_data_bodies(&mut scene, base)
+        crate::io::lammps_data::load_data_bodies(&mut scene, base)
             .map_err(|e| Error::Input(format!("{origin}: {e}")))?;
         scene
             .apply_physical_speeds()

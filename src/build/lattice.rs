@@ -29,7 +29,7 @@ pub enum Shape {
         bonds: Vec<[u32; 2]>,
     },
     /// Particles, velocities and bonds of a LAMMPS data file (`atom_style bond` with
-    /// `Velocities` and `Bonds` sections, see [`crate::io::lammps::read_data`]), positions
+    /// `Velocities` and `Bonds` sections, see [`crate::io::lammps_data::read_data`]), positions
     /// relative to the body's centre. `file` is relative to the scene file; `loaded` is
     /// filled when the scene is read.
     #[serde(rename = "lammps_data")]

@@ -1,9 +1,10 @@
 //! Files in and out: LAMMPS-style dumps, the thermo table, the run summary.
 
 pub mod atomic;
+pub mod deck;
 pub mod dump;
 pub mod input;
-pub mod lammps;
+pub mod lammps_data;
 pub mod thermo;
 
 /// A float as the shortest text that reads back to the same `f64`: plain decimals for

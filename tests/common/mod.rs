@@ -9,8 +9,8 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use hvi_dem::compare::Run;
 use hvi_dem::integrate::Engine;
+use hvi_dem::io::deck::{deck, write_deck, DeckOptions};
 use hvi_dem::io::dump::Frame;
-use hvi_dem::io::lammps::{deck, write_deck, DeckOptions};
 use hvi_dem::ledger::Ledger;
 use hvi_dem::scene::Scene;
 use hvi_dem::system::System;

@@ -1,0 +1,257 @@
+//! LAMMPS decks: writing `in.lammps` + `data.lammps` for a scene.
+//!
+//! The deck integrates the same initial state with the same physics (see docs/lammps.md
+//! for the mapping line by line). Every float is written as the shortest text that reads
+//! back to the same `f64` ([`super::float`]), so LAMMPS starts from the very bits hvi-dem
+//! starts from. Atom `k` (0-based) of the system is LAMMPS atom id `k + 1`, its type and
+//! molecule id are its body number plus one, and bonds are listed in the system's bond
+//! order with the owner first: that is LAMMPS's storage order with `newton_bond on`, which
+//! makes `fix bond/break`'s tie-breaking identical to the `lammps` rule.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::float;
+use crate::error::Error;
+use crate::model::BreakRule;
+use crate::neighbor::bounds;
+use crate::scene::Scene;
+use crate::system::System;
+
+/// A generated deck: the input script and the data file it reads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Deck {
+    /// `in.lammps`.
+    pub input: String,
+    /// `data.lammps`.
+    pub data: String,
+}
+
+/// Options beyond the scene.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DeckOptions {
+    /// Also dump the forces `fx fy fz` (for checking forces against hvi-dem's).
+    pub forces: bool,
+}
+
+/// The deck for `scene`, whose built initial state is `sys`. A scene using the `all`
+/// break rule is refused: `fix bond/break` breaks at most one bond per atom per step.
+pub fn deck(scene: &Scene, sys: &System, opts: DeckOptions) -> Result<Deck, Error> {
+    if let Some(b) = &scene.breaking {
+        if b.rule == BreakRule::All {
+            return Err(Error::field(
+                "breaking.rule",
+                "= \"all\": LAMMPS cannot express it (fix bond/break breaks at most one bond per atom per step); use rule = \"lammps\" to write a deck",
+            ));
+        }
+    }
+    Ok(Deck {
+        input: input_script(scene, sys, opts),
+        data: data_file(scene, sys),
+    })
+}
+
+/// Write `in.lammps` and `data.lammps` into `dir` (created if needed).
+pub fn write_deck(dir: &Path, deck: &Deck) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(|e| {
+        Error::Input(format!(
+            "--out {}: cannot create it: {e}; choose a writable folder",
+            dir.display()
+        ))
+    })?;
+    for (name, text) in [("in.lammps", &deck.input), ("data.lammps", &deck.data)] {
+        crate::io::atomic::write(&dir.join(name), text.as_bytes())?;
+    }
+    Ok(())
+}
+
+fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
+    let m = &scene.material;
+    let r = &scene.run;
+    let bonded = !sys.bonds.is_empty() && m.kappa > 0.0;
+    let breaking = scene.breaking.filter(|_| bonded);
+    let cut = m.contact().cutoff();
+    let mut s = String::new();
+    let mut line = |t: String| {
+        s.push_str(&t);
+        s.push('\n');
+    };
+    line(format!(
+        "# LAMMPS deck of the hvi-dem scene '{}', written by `hvi-dem deck`.",
+        scene.name
+    ));
+    line("# Regenerate it from the scene; docs/lammps.md explains every line.".into());
+    line("units lj".into());
+    line("atom_style bond".into());
+    line("boundary m m m".into());
+    line("atom_modify map array sort 0 0.0".into());
+    if bonded {
+        // Ghost atoms out to two bond lengths plus the skin, so that the 1-2 and 1-3
+        // partners of every bond are known on every MPI rank. A bond is at most r_cut
+        // long with breaking; without it, 1.25 r_eq bounds any bond of a scene that is
+        // not blowing up (φ_b = κ(0.28σ)²/2 ≈ 4ε per bond at κ = 100), and LAMMPS stops
+        // with "Bond atoms missing" rather than go wrong if one ever gets longer.
+        let longest = breaking.map_or(1.25 * m.r_eq(), |b| b.r_cut);
+        line(format!(
+            "comm_modify cutoff {}",
+            float(2.0 * longest + r.skin)
+        ));
+    }
+    line("read_data data.lammps".into());
+    line(format!("pair_style lj/cut {}", float(cut)));
+    line(format!(
+        "pair_coeff * * {} {}",
+        float(m.epsilon),
+        float(m.sigma)
+    ));
+    line("pair_modify shift yes".into());
+    if bonded {
+        line("special_bonds lj/coul 1.0 1.0 1.0".into());
+        line("bond_style lepton".into());
+        line(format!(
+            "bond_coeff 1 {} 0.5*{}*step(r)*r^2",
+            float(m.bond().rest_length()),
+            float(m.kappa)
+        ));
+    }
+    line(format!("neighbor {} bin", float(r.skin)));
+    line("neigh_modify every 1 delay 0 check yes".into());
+    line(format!("timestep {}", float(r.dt)));
+    line("fix NVE all nve".into());
+    let mut thermo = "step pe ke etotal evdwl".to_string();
+    if bonded {
+        thermo.push_str(" ebond bonds");
+    }
+    if let Some(b) = breaking {
+        line(format!("fix BRK all bond/break 1 1 {}", float(b.r_cut)));
+        thermo.push_str(" f_BRK[1] f_BRK[2]");
+    }
+    line(format!("thermo_style custom {thermo}"));
+    line("thermo_modify norm no format float %.17g".into());
+    line(format!("thermo {}", r.thermo_every));
+    if r.dump_every > 0 {
+        let forces = if opts.forces { " fx fy fz" } else { "" };
+        line(format!(
+            "dump D all custom {} dump.lammpstrj id type x y z vx vy vz{forces}",
+            r.dump_every
+        ));
+        line("dump_modify D sort id format float %.17g".into());
+    }
+    line(format!("run {}", scene.steps()));
+    s
+}
+
+fn data_file(scene: &Scene, sys: &System) -> String {
+    let bonded = !sys.bonds.is_empty() && scene.material.kappa > 0.0;
+    let types = sys.body_names.len().max(1);
+    let (lo, hi) = bounds(&sys.pos);
+    let mut s = String::with_capacity(120 * sys.len() + 40 * sys.bonds.len() + 512);
+    let _ = writeln!(
+        s,
+        "LAMMPS data file of the hvi-dem scene '{}' (atom_style bond)\n",
+        scene.name
+    );
+    let _ = writeln!(s, "{} atoms", sys.len());
+    let _ = writeln!(s, "{types} atom types");
+    if bonded {
+        let _ = writeln!(s, "{} bonds", sys.bonds.len());
+        let _ = writeln!(s, "1 bond types");
+    }
+    // Shrink-wrapped boundaries with a minimum (`boundary m m m`): the box follows the
+    // atoms but never gets smaller than this one, at least 4 σ across, so that LAMMPS can
+    // bin even a flat or one-particle-thick scene.
+    let _ = writeln!(s);
+    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{} {} {axis}lo {axis}hi",
+            float((lo[k] - 2.0).floor()),
+            float((hi[k] + 2.0).ceil())
+        );
+    }
+    let _ = writeln!(s, "\nMasses\n");
+    for t in 1..=types {
+        let _ = writeln!(s, "{t} {}", float(sys.mass));
+    }
+    let _ = writeln!(s, "\nAtoms # bond\n");
+    for (i, x) in sys.pos.iter().enumerate() {
+        let b = sys.body[i] + 1;
+        let _ = writeln!(
+            s,
+            "{} {b} {b} {} {} {}",
+            i + 1,
+            float(x.x),
+            float(x.y),
+            float(x.z)
+        );
+    }
+    let _ = writeln!(s, "\nVelocities\n");
+    for (i, v) in sys.vel.iter().enumerate() {
+        let _ = writeln!(s, "{} {} {} {}", i + 1, float(v.x), float(v.y), float(v.z));
+    }
+    if bonded {
+        let _ = writeln!(s, "\nBonds\n");
+        for (k, b) in sys.bonds.iter().enumerate() {
+            let _ = writeln!(s, "{} 1 {} {}", k + 1, b.i + 1, b.j + 1);
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::lammps_data::parse_data;
+
+    fn scene(kappa: f64, bonds: &str, breaking: &str) -> Scene {
+        let text = format!(
+            "name = \"t\"\n[material]\nkappa = {kappa}\n{breaking}\n[run]\ndt = 0.001\nsteps = 7\nthermo_every = 3\ndump_every = 2\n[[body]]\nname = \"p\"\nshape = {{ kind = \"points\", positions = [[0.0, 0.0, 0.0], [1.2, 0.1, -1e-7]], velocities = [[0.1, 0.0, 0.0], [-0.3, 1e-20, 0.0]]{bonds} }}\n"
+        );
+        Scene::from_toml(&text, "t").unwrap()
+    }
+
+    #[test]
+    fn deck_holds_only_what_the_scene_needs() {
+        let cases = [
+            (scene(0.0, "", ""), false, false),
+            (scene(100.0, ", bonds = [[1, 0]]", ""), true, false),
+            (
+                scene(100.0, ", bonds = [[1, 0]]", "[breaking]\nr_cut = 1.5"),
+                true,
+                true,
+            ),
+            (scene(100.0, "", "[breaking]\nr_cut = 1.5"), false, false),
+        ];
+        for (s, bonded, breaking) in cases {
+            let d = deck(&s, &s.build().unwrap(), DeckOptions::default()).unwrap();
+            let has = |t: &str| d.input.contains(t);
+            assert_eq!(has("bond_style lepton"), bonded, "{}", d.input);
+            assert_eq!(has("special_bonds"), bonded);
+            assert!(!has("\nBonds\n"));
+            assert_eq!(d.data.contains("\nBonds\n"), bonded);
+            assert_eq!(has("bond/break 1 1 1.5"), breaking);
+            assert_eq!(has("f_BRK"), breaking);
+            assert!(has("\ntimestep 0.001\n") && has("\nthermo 3\n") && has("\nrun 7\n"));
+            assert!(has(
+                "dump D all custom 2 dump.lammpstrj id type x y z vx vy vz\n"
+            ));
+        }
+    }
+
+    #[test]
+    fn data_file_round_trips_the_state_bit_for_bit() {
+        let s = scene(100.0, ", bonds = [[1, 0]]", "");
+        let sys = s.build().unwrap();
+        let d = deck(&s, &sys, DeckOptions::default()).unwrap();
+        // the owner (first-named) is kept: the bond [1, 0] is written as "1 1 2 1"
+        assert!(d.data.contains("\n1 1 2 1\n"), "{}", d.data);
+        let back = parse_data(&d.data, "d", 1.0).unwrap();
+        for (p, q) in back.offsets.iter().zip(&sys.pos) {
+            assert_eq!(p.map(f64::to_bits), [q.x, q.y, q.z].map(f64::to_bits));
+        }
+        for (p, q) in back.velocities.unwrap().iter().zip(&sys.vel) {
+            assert_eq!(p.map(f64::to_bits), [q.x, q.y, q.z].map(f64::to_bits));
+        }
+        assert_eq!(back.bonds, vec![[1, 0]]);
+    }
+}

@@ -2,7 +2,7 @@
 //! with a checksum.
 //!
 //! A run folder keeps its checkpoints in `checkpoints/step-NNNNNNNNNNNN.ckpt` (the step,
-//! zero-padded so names sort by step). Layout of version 1, all integers little-endian,
+//! zero-padded so names sort by step). Layout of version 2, all integers little-endian,
 //! every `f64` as its exact IEEE-754 bits:
 //!
 //! ```text
@@ -19,7 +19,9 @@
 //! reference) and the last thermo ledger; positions, velocities and forces (count + 3
 //! f64 each); positions at the last neighbour build (count + 3 f64 each); intact bonds in
 //! storage order (count + two u32); broken bonds in breaking order (count + two u32, step
-//! u64, length f64, energy f64).
+//! u64, length f64, energy f64, defect f64). A ledger is its step (u64), time, kinetic,
+//! contact, bond, broken, total and defect (f64), momentum (3 f64), bonds and breaks (u64).
+//! Version 2 added the breaking defect.
 //!
 //! What is not stored is derived: bodies, names and masses from the scene; the neighbour
 //! list from the positions at its last build (it is a pure function of them); energies
@@ -42,7 +44,7 @@ use crate::system::BrokenBond;
 /// Magic bytes opening every checkpoint.
 const MAGIC: &[u8; 8] = b"HVIDEMCK";
 /// The format version this build writes and reads.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 /// Bytes before the payload: magic, version, payload length.
 const HEADER: usize = 8 + 4 + 8;
 
@@ -162,7 +164,7 @@ impl Checkpoint<'_> {
         }
         fn ledger(p: &mut impl Write, l: &Ledger) -> std::io::Result<()> {
             u64s(p, l.step)?;
-            for v in [l.time, l.kinetic, l.contact, l.bond, l.broken, l.total] {
+            for v in [l.time, l.kinetic, l.contact, l.bond, l.broken, l.total, l.defect] {
                 f64s(p, v)?;
             }
             l.momentum.iter().try_for_each(|c| f64s(p, *c))?;
@@ -196,6 +198,7 @@ impl Checkpoint<'_> {
             u64s(p, b.step)?;
             f64s(p, b.length)?;
             f64s(p, b.energy)?;
+            f64s(p, b.defect)?;
         }
         Ok(())
     }
@@ -264,7 +267,7 @@ impl Checkpoint<'_> {
                 j: r.u32()?,
             });
         }
-        let nk = r.count(32)?;
+        let nk = r.count(40)?;
         let mut broken = Vec::with_capacity(nk);
         for _ in 0..nk {
             broken.push(BrokenBond {
@@ -275,6 +278,7 @@ impl Checkpoint<'_> {
                 step: r.u64()?,
                 length: r.f64()?,
                 energy: r.f64()?,
+                defect: r.f64()?,
             });
         }
         if !r.b.is_empty() {
@@ -369,6 +373,7 @@ impl<'a> Reader<'a> {
             bond: self.f64()?,
             broken: self.f64()?,
             total: self.f64()?,
+            defect: self.f64()?,
             momentum: [self.f64()?, self.f64()?, self.f64()?],
             bonds: self.u64()? as usize,
             breaks: self.u64()? as usize,
@@ -461,6 +466,7 @@ mod tests {
             bond: -0.0,
             broken: 1e-300,
             total: 1.75,
+            defect: 2e-3,
             momentum: [0.1, -0.2, f64::MIN_POSITIVE],
             bonds: 3,
             breaks: 1,
@@ -490,6 +496,7 @@ mod tests {
                 step: 17,
                 length: 1.5000000000000002,
                 energy: 0.7,
+                defect: 1e-4,
             }]
             .into(),
         }
@@ -519,10 +526,10 @@ mod tests {
             );
         }
         let mut v2 = bytes.clone();
-        v2[8] = 2;
+        v2[8] = 1;
         assert!(Checkpoint::from_bytes(&v2)
             .unwrap_err()
-            .contains("version 2"));
+            .contains("version 1"));
     }
 
     #[test]

@@ -50,62 +50,26 @@ pub fn contact_forces(
     energy
 }
 
-/// Bond forces (stretched bonds only), added into `force`; the bond energy when `tally`.
-///
-/// The break check is fused into this loop: a bond with `rsq > defer_sq` (over-stretched,
-/// when breaking is on; `defer_sq = ∞` otherwise) is not applied but set aside in
-/// `deferred` as `(index, rsq)`, in bond order, for the break rule to decide; the caller
-/// applies the survivors with [`apply_bond`]. One pass over the bonds serves both stages.
+/// Bond forces (stretched bonds only), in bond-list order, added into `force`; the bond
+/// energy when `tally`.
 pub fn bond_forces(
     bond: &Bond,
     bonds: &[BondPair],
     pos: &[Vector3<f64>],
     force: &mut [Vector3<f64>],
     tally: bool,
-    defer_sq: f64,
-    deferred: &mut Vec<(u32, f64)>,
 ) -> f64 {
     let mut energy = 0.0;
-    for (k, &b) in bonds.iter().enumerate() {
+    for &b in bonds {
         let (d, rsq) = bond_rsq(pos, b);
-        if rsq > defer_sq {
-            deferred.push((k as u32, rsq));
-        } else {
-            // No branch on `r > r_eq` (bonds sit at r_eq ± noise, so it would mispredict
-            // half the time): a compressed bond gets the exact zero of `max(r − r_eq, 0)`.
-            energy += apply(bond, b, d, rsq, force, tally);
+        // No branch on `r > r_eq` (bonds sit at r_eq ± noise, so it would mispredict
+        // half the time): a compressed bond gets the exact zero of `max(r − r_eq, 0)`.
+        let fbond = bond.force_over_r(rsq);
+        force[b.i as usize] += d * fbond;
+        force[b.j as usize] -= d * fbond;
+        if tally {
+            energy += bond.energy(rsq.sqrt());
         }
     }
     energy
-}
-
-/// Apply one bond's force (zero unless stretched); its energy when `tally`.
-pub fn apply_bond(
-    bond: &Bond,
-    b: BondPair,
-    pos: &[Vector3<f64>],
-    force: &mut [Vector3<f64>],
-    tally: bool,
-) -> f64 {
-    let (d, rsq) = bond_rsq(pos, b);
-    apply(bond, b, d, rsq, force, tally)
-}
-
-#[inline]
-fn apply(
-    bond: &Bond,
-    b: BondPair,
-    d: Vector3<f64>,
-    rsq: f64,
-    force: &mut [Vector3<f64>],
-    tally: bool,
-) -> f64 {
-    let fbond = bond.force_over_r(rsq);
-    force[b.i as usize] += d * fbond;
-    force[b.j as usize] -= d * fbond;
-    if tally {
-        bond.energy(rsq.sqrt())
-    } else {
-        0.0
-    }
 }

@@ -1,280 +1,364 @@
-//! The time step: velocity Verlet in LAMMPS's stage order.
+//! The time step: velocity Verlet as LAMMPS's stage list.
+//!
+//! [`Engine::step`] is the specification others port from. It calls one function per
+//! stage, in the order LAMMPS's `Verlet::run` calls them (src/verlet.cpp), and nothing
+//! else:
+//!
+//! | stage | LAMMPS | here |
+//! |---|---|---|
+//! | 1. initial integrate | `fix nve` `initial_integrate` | [`Engine::initial_integrate`]: `v += ½ dt F/m`, then `x += dt v`, particle by particle |
+//! | 2. post-integrate | `fix bond/break` `post_integrate` | [`Engine::post_integrate`]: break check, rule, removal, booking |
+//! | 3. neighbour decision | `neighbor->decide()`, `neighbor->build()` | [`Engine::neighbor_decide`]: rebuild when a particle moved more than skin/2 |
+//! | 4. force clear | `force_clear()` | [`Engine::force_clear`]: `F_i = 0` |
+//! | 5. contact | `pair->compute()` | [`Engine::contact`]: pairs in neighbour-list order |
+//! | 6. bonds | `bond->compute()` | [`Engine::bonds`]: bonds in bond-list order |
+//! | 7. final integrate | `fix nve` `final_integrate` | [`Engine::final_integrate`]: `v += ½ dt F/m` |
+//!
+//! **The summation contract.** Each force `F_i` is summed in exactly this order, which a
+//! port must follow to reproduce hvi-dem bit for bit:
+//!
+//! 1. `F_i = 0`;
+//! 2. the contact rows of the neighbour list ([`crate::neighbor::NeighborList::rows`]), row
+//!    by row in the list's order. In the row of particle `i`, each listed partner `j` in
+//!    order contributes `fpair·d` (with `d = x_i − x_j`, `fpair = F(r)/r`) to a row sum
+//!    `s_i` (starting from 0) and `−fpair·d` directly to `F_j`; at the end of the row
+//!    `F_i += s_i`. Pairs at or beyond the cutoff contribute an exact `±0`;
+//! 3. the bonds in bond-list order ([`crate::system::System::bonds`]): each adds
+//!    `fbond·d` to `F_i` and `−fbond·d` to `F_j` (`i` the owner, `d = x_i − x_j`,
+//!    `fbond = F(r)/r`, an exact `±0` when compressed).
+//!
+//! Every vector operation is per component (x, y, z), and `rsq = dx·dx + dy·dy + dz·dz`
+//! summed left to right. The neighbour list's row order is hvi-dem's own (cell order), not
+//! LAMMPS's, so contact sums agree with LAMMPS to round-off, not in every bit; the bond
+//! order is LAMMPS's storage order with `newton_bond on`.
+//!
+//! Energies are tallied on request only, in the same loops, and returned by the step that
+//! tallied them ([`Tally`]).
 
 use std::time::Instant;
 
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use crate::forces::{apply_bond, bond_forces, contact_forces, Potential};
-use crate::model::{bond_rsq, Bond, BreakRule, Contact, Material, Nominations};
+use crate::forces::{bond_forces, contact_forces, Potential};
+use crate::model::{bond_rsq, Bond, Breaking, Contact, Material, Nominations};
 use crate::neighbor::NeighborList;
 use crate::system::{BrokenBond, System};
 
 /// Wall-clock seconds spent in each stage of the step, summed over the run.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct StageTimes {
-    /// Half kicks and drift (with the rebuild test).
+    /// Initial and final integrate, and the force clear.
     pub integrate: f64,
-    /// Neighbour-list builds.
+    /// Post-integrate: break check, rule, removal and booking.
+    pub breaking: f64,
+    /// Neighbour decision and rebuilds.
     pub neighbor: f64,
     /// Contact pair loop.
     pub contact: f64,
-    /// Bond loop, with the fused over-stretch test.
+    /// Bond loop.
     pub bonds: f64,
-    /// Break rule and bond removal.
-    pub breaking: f64,
 }
 
-/// Seconds since `t`, and reset `t` to now.
-fn lap(t: &mut Instant) -> f64 {
-    let now = Instant::now();
-    let s = (now - *t).as_secs_f64();
-    *t = now;
-    s
-}
-
-/// Bond failure settings: bonds longer than `r_cut` (σ) break under `rule`.
+/// What an engine integrates with, beyond the state: the material, the failure settings,
+/// the time step and the neighbour-list skin.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Breaking {
-    pub r_cut: f64,
-    pub rule: BreakRule,
-}
-
-/// The state and everything one step needs. The engine does only the work the scene
-/// asks for: without bonds there is no bond loop, without breaking no break check.
-#[derive(Debug, Clone)]
-pub struct Engine {
-    pub sys: System,
-    pub nl: NeighborList,
-    contact: Contact,
-    bond: Option<Bond>,
-    breaking: Option<Breaking>,
+pub struct Setup {
+    /// ε, σ, m, κ.
+    pub material: Material,
+    /// Bond failure; `None`: bonds never break and no break check runs.
+    pub breaking: Option<Breaking>,
     /// Time step (τ).
     pub dt: f64,
-    /// Steps taken.
+    /// Neighbour-list skin (σ).
+    pub skin: f64,
+}
+
+/// Where a resumed run continues: its step, the positions of its last neighbour build
+/// (see [`NeighborList::positions_at_build`]) and its rebuild counter.
+#[derive(Debug, Clone, Copy)]
+pub struct Resume<'a> {
     pub step: u64,
-    /// Potential energy of the last force evaluation that tallied it, and its step.
-    pub potential: Potential,
-    pub potential_step: u64,
-    /// Time spent per stage.
-    pub times: StageTimes,
+    pub at_build: &'a [Vector3<f64>],
+    pub builds: u64,
+}
+
+/// What one step did: the bonds it broke and, when asked, the potential energy at its end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tally {
+    pub breaks: usize,
+    pub potential: Option<Potential>,
+}
+
+/// Scratch of the break check, kept between steps so a check allocates nothing.
+#[derive(Debug, Clone, Default)]
+struct BreakScratch {
     nominations: Nominations,
+    /// `(bond index, rsq)` of every over-stretched bond, in bond order.
     candidates: Vec<(u32, f64)>,
+    /// Indices of the bonds breaking now, ascending.
     breaking_now: Vec<u32>,
 }
 
+/// The state and everything one step needs. The engine does only the work the scene
+/// asks for: without bonds there is no bond stage, without breaking no break check.
+///
+/// Invariant: `sys.force` holds the forces at `sys.pos` with the current bond list, and
+/// the neighbour list is valid for `sys.pos`; only [`Engine::step`] moves the state on.
+#[derive(Debug, Clone)]
+pub struct Engine {
+    sys: System,
+    nl: NeighborList,
+    contact: Contact,
+    bond: Option<Bond>,
+    breaking: Option<Breaking>,
+    dt: f64,
+    step: u64,
+    times: StageTimes,
+    scratch: BreakScratch,
+}
+
 impl Engine {
-    /// An engine at step 0: neighbour list built and forces (with energies) evaluated.
-    pub fn new(
-        sys: System,
-        material: &Material,
-        breaking: Option<Breaking>,
-        dt: f64,
-        skin: f64,
-    ) -> Self {
-        let mut engine = Engine::assemble(sys, material, breaking, dt, skin);
-        engine.start(None);
-        engine
+    /// An engine at step 0, with the neighbour list built and forces evaluated; the
+    /// potential energy at step 0 beside it.
+    pub fn new(sys: System, setup: &Setup) -> (Self, Potential) {
+        let mut engine = Engine::assemble(sys, setup);
+        let potential = engine.setup(None);
+        (engine, potential)
     }
 
-    /// An engine continuing a run at `step`: the neighbour list is rebuilt from the
-    /// positions of its last build (`at_build`, see
-    /// [`NeighborList::positions_at_build`]) and forces are evaluated at `sys.pos`, so the
-    /// continued run is bit-identical to one that never stopped. `builds` restores the
-    /// rebuild counter.
-    #[allow(clippy::too_many_arguments)]
-    pub fn resume(
-        sys: System,
-        material: &Material,
-        breaking: Option<Breaking>,
-        dt: f64,
-        skin: f64,
-        step: u64,
-        at_build: &[Vector3<f64>],
-        builds: u64,
-    ) -> Self {
-        let mut engine = Engine::assemble(sys, material, breaking, dt, skin);
-        engine.step = step;
-        engine.start(Some(at_build));
-        engine.nl.builds = builds;
-        engine
+    /// An engine continuing a run: the neighbour list is rebuilt from the positions of its
+    /// last build and forces are evaluated at `sys.pos`, so the continued run is
+    /// bit-identical to one that never stopped. The potential energy now beside it.
+    pub fn resume(sys: System, setup: &Setup, at: Resume) -> (Self, Potential) {
+        let mut engine = Engine::assemble(sys, setup);
+        engine.step = at.step;
+        let potential = engine.setup(Some(at.at_build));
+        engine.nl.builds = at.builds;
+        (engine, potential)
     }
 
     /// The engine's parts, before any neighbour list or force exists. Only the terms the
     /// scene needs are set up: no bonds, no bond term; no bond term, no breaking.
-    fn assemble(
-        sys: System,
-        material: &Material,
-        breaking: Option<Breaking>,
-        dt: f64,
-        skin: f64,
-    ) -> Self {
-        let contact = material.contact();
-        let bond = (!sys.bonds.is_empty() && material.kappa > 0.0).then(|| material.bond());
-        let breaking = if bond.is_some() { breaking } else { None };
+    fn assemble(sys: System, setup: &Setup) -> Self {
+        let contact = setup.material.contact();
+        let bond =
+            (!sys.bonds.is_empty() && setup.material.kappa > 0.0).then(|| setup.material.bond());
         Engine {
+            nl: NeighborList::new(contact.cutoff(), setup.skin),
             sys,
-            nl: NeighborList::new(contact.cutoff(), skin),
             contact,
+            breaking: setup.breaking.filter(|_| bond.is_some()),
             bond,
-            breaking,
-            dt,
+            dt: setup.dt,
             step: 0,
-            potential: Potential::default(),
-            potential_step: 0,
             times: StageTimes::default(),
-            nominations: Nominations::default(),
-            candidates: Vec::new(),
-            breaking_now: Vec::new(),
+            scratch: BreakScratch::default(),
         }
     }
 
-    /// Build the neighbour list from `at_build` (the current positions when `None`) and
-    /// evaluate forces and energies at the current positions, with no break check
-    /// (LAMMPS's setup does none either).
-    fn start(&mut self, at_build: Option<&[Vector3<f64>]>) {
-        self.nl.build(at_build.unwrap_or(&self.sys.pos));
-        self.sys
-            .force
-            .iter_mut()
-            .for_each(|f| *f = Vector3::zeros());
-        self.compute_forces(true, false);
+    /// LAMMPS's `Verlet::setup`: build the neighbour list (from `at_build`, or the current
+    /// positions), clear and evaluate forces with energies. No break check, as in LAMMPS.
+    fn setup(&mut self, at_build: Option<&[Vector3<f64>]>) -> Potential {
+        match at_build {
+            Some(x) => self.nl.build(x),
+            None => self.nl.build(&self.sys.pos),
+        }
+        self.force_clear();
+        Potential {
+            contact: self.contact(true),
+            bond: self.bonds(true),
+        }
     }
 
-    /// One velocity-Verlet step, stage by stage as LAMMPS's `Verlet::run` orders them:
-    ///
-    /// 1. half kick `v += ½ dt F/m`;
-    /// 2. drift `x += dt v`;
-    /// 3. break check on the new positions;
-    /// 4. neighbour rebuild if needed;
-    /// 5. forces at the new positions (broken bonds already gone);
-    /// 6. half kick.
-    ///
-    /// Energies are tallied when `tally`. Returns the number of bonds broken at this step.
-    pub fn step(&mut self, tally: bool) -> usize {
-        let mut clock = Instant::now();
-        let dtfm = 0.5 * self.dt / self.sys.mass;
-        let dt = self.dt;
-        let mut moved = false;
-        let sys = &mut self.sys;
-        for (i, ((x, v), f)) in sys
-            .pos
-            .iter_mut()
-            .zip(sys.vel.iter_mut())
-            .zip(sys.force.iter_mut())
-            .enumerate()
-        {
-            *v += *f * dtfm;
-            // F is spent: clear it here, for stage 5 to accumulate into, saving a pass.
-            *f = Vector3::zeros();
-            *x += *v * dt;
-            moved |= self.nl.moved_too_far(i, x);
-        }
+    /// One velocity-Verlet step: the stage list of LAMMPS's `Verlet::run`. Energies are
+    /// tallied when `tally`.
+    pub fn step(&mut self, tally: bool) -> Tally {
+        self.initial_integrate();
         self.step += 1;
-        self.times.integrate += lap(&mut clock);
-        if moved {
-            self.nl.build(&self.sys.pos);
-            self.times.neighbor += lap(&mut clock);
+        let breaks = self.post_integrate();
+        self.neighbor_decide();
+        self.force_clear();
+        let contact = self.contact(tally);
+        let bond = self.bonds(tally);
+        self.final_integrate();
+        Tally {
+            breaks,
+            potential: tally.then_some(Potential { contact, bond }),
         }
-        let breaks = self.compute_forces(tally, true);
-        clock = Instant::now();
-        for (v, f) in self.sys.vel.iter_mut().zip(&self.sys.force) {
-            *v += f * dtfm;
-        }
-        self.times.integrate += lap(&mut clock);
-        breaks
     }
 
-    /// Stages 3 and 5: forces, accumulated into the cleared force array, at the current positions (energies when `tally`), and, when
-    /// `check_breaks`, the break check fused into the bond loop: over-stretched bonds are
-    /// set aside, the rule decides which break, the survivors' forces are applied and the
-    /// broken ones removed, each booking its energy `φ_b(r)` at its current length. No
-    /// force depends on a bond that breaks now, so this equals LAMMPS's break-then-force
-    /// order. Returns the number of bonds broken.
-    fn compute_forces(&mut self, tally: bool, check_breaks: bool) -> usize {
-        let mut clock = Instant::now();
-        let sys = &mut self.sys;
-        let contact = contact_forces(&self.contact, &self.nl, &sys.pos, &mut sys.force, tally);
-        self.times.contact += lap(&mut clock);
-        let mut bond_energy = 0.0;
-        let mut breaks = 0;
-        if let Some(bond) = self.bond {
-            let defer_sq = match (check_breaks, self.breaking) {
-                (true, Some(b)) => b.r_cut * b.r_cut,
-                _ => f64::INFINITY,
-            };
-            self.candidates.clear();
-            bond_energy = bond_forces(
-                &bond,
-                &sys.bonds,
-                &sys.pos,
-                &mut sys.force,
-                tally,
-                defer_sq,
-                &mut self.candidates,
-            );
-            self.times.bonds += lap(&mut clock);
-            if let (false, Some(breaking)) = (self.candidates.is_empty(), self.breaking) {
-                breaking.rule.select(
-                    &sys.bonds,
-                    &self.candidates,
-                    sys.pos.len(),
-                    &mut self.nominations,
-                    &mut self.breaking_now,
-                );
-                let mut gone = self.breaking_now.iter().peekable();
-                for &(k, _) in &self.candidates {
-                    if gone.next_if_eq(&&k).is_none() {
-                        bond_energy += apply_bond(
-                            &bond,
-                            sys.bonds[k as usize],
-                            &sys.pos,
-                            &mut sys.force,
-                            tally,
-                        );
-                    }
-                }
-                breaks = self.remove_broken(&bond);
-                self.times.breaking += lap(&mut clock);
+    /// Stage 1: half kick `v += ½ dt F/m`, then drift `x += dt v`, particle by particle.
+    fn initial_integrate(&mut self) {
+        let clock = Instant::now();
+        let (dtf, dt) = (0.5 * self.dt / self.sys.mass, self.dt);
+        let s = &mut self.sys;
+        for ((x, v), f) in s.pos.iter_mut().zip(s.vel.iter_mut()).zip(&s.force) {
+            *v += f * dtf;
+            *x += *v * dt;
+        }
+        self.times.integrate += clock.elapsed().as_secs_f64();
+    }
+
+    /// Stage 2, `fix bond/break`: every bond with `rsq > r_cut²` at the new positions is a
+    /// candidate; the rule picks which break; those are removed from the bond list (the
+    /// rest keep their order) and booked with their energy and breaking defect. Returns
+    /// the number broken.
+    fn post_integrate(&mut self) -> usize {
+        let (Some(breaking), Some(bond)) = (self.breaking, self.bond) else {
+            return 0;
+        };
+        let clock = Instant::now();
+        let cutsq = breaking.r_cut * breaking.r_cut;
+        let (s, scratch) = (&mut self.sys, &mut self.scratch);
+        scratch.candidates.clear();
+        for (k, &b) in s.bonds.iter().enumerate() {
+            let (_, rsq) = bond_rsq(&s.pos, b);
+            if rsq > cutsq {
+                scratch.candidates.push((k as u32, rsq));
             }
         }
-        if tally {
-            self.potential = Potential {
-                contact,
-                bond: bond_energy,
-            };
-            self.potential_step = self.step;
+        let mut breaks = 0;
+        if !scratch.candidates.is_empty() {
+            breaking.rule.select(
+                &s.bonds,
+                &scratch.candidates,
+                s.pos.len(),
+                &mut scratch.nominations,
+                &mut scratch.breaking_now,
+            );
+            breaks = self.remove_broken(&bond);
         }
+        self.times.breaking += clock.elapsed().as_secs_f64();
         breaks
     }
 
     /// Remove the bonds in `breaking_now` (ascending indices), keeping the order of the
-    /// rest as LAMMPS's shift-down removal does, and book each one's energy.
+    /// rest as LAMMPS's shift-down removal does, and book each one: its length `r_n` now,
+    /// its energy `φ_b(r_n)`, and its breaking defect `½ κ (r_n − r_eq) |r_n − r_{n−1}|`.
+    ///
+    /// The defect is the energy the break adds to the ledger total beyond the O(dt²) of
+    /// velocity Verlet: the bond pulled in this step's first half kick but not in its
+    /// second, so half of the trapezoidal work `½(F(r_{n−1}) + F(r_n))·Δr` is unmatched
+    /// (docs/model.md). `r_{n−1}` is the length before this step's drift,
+    /// `|d − dt (v_i − v_j)|`, recomputed from the drift (to round-off).
     fn remove_broken(&mut self, bond: &Bond) -> usize {
-        let sys = &mut self.sys;
-        for &k in &self.breaking_now {
-            let b = sys.bonds[k as usize];
-            let (_, rsq) = bond_rsq(&sys.pos, b);
+        let s = &mut self.sys;
+        for &k in &self.scratch.breaking_now {
+            let b = s.bonds[k as usize];
+            let (d, rsq) = bond_rsq(&s.pos, b);
             let length = rsq.sqrt();
-            sys.broken.push(BrokenBond {
+            let before = (d - (s.vel[b.i as usize] - s.vel[b.j as usize]) * self.dt).norm();
+            s.broken.push(BrokenBond {
                 bond: b,
                 step: self.step,
                 length,
                 energy: bond.energy(length),
+                defect: 0.5
+                    * bond.kappa()
+                    * (length - bond.rest_length())
+                    * (length - before).abs(),
             });
         }
-        let mut gone = self.breaking_now.iter().peekable();
+        let mut gone = self.scratch.breaking_now.iter().peekable();
         let mut k = 0u32;
-        sys.bonds.retain(|_| {
+        s.bonds.retain(|_| {
             let broken = gone.next_if_eq(&&k).is_some();
             k += 1;
             !broken
         });
-        self.breaking_now.len()
+        self.scratch.breaking_now.len()
+    }
+
+    /// Stage 3: rebuild the neighbour list when some particle has moved more than skin/2
+    /// since its last build. A break needs no rebuild: bonded pairs are ordinary pairs for
+    /// the contact term.
+    fn neighbor_decide(&mut self) {
+        let clock = Instant::now();
+        if self.nl.needs_rebuild(&self.sys.pos) {
+            self.nl.build(&self.sys.pos);
+        }
+        self.times.neighbor += clock.elapsed().as_secs_f64();
+    }
+
+    /// Stage 4: `F_i = 0` for every particle.
+    fn force_clear(&mut self) {
+        let clock = Instant::now();
+        self.sys.force.fill(Vector3::zeros());
+        self.times.integrate += clock.elapsed().as_secs_f64();
+    }
+
+    /// Stage 5: contact forces over the neighbour list; the contact energy when `tally`
+    /// (0 otherwise).
+    fn contact(&mut self, tally: bool) -> f64 {
+        let clock = Instant::now();
+        let s = &mut self.sys;
+        let e = contact_forces(&self.contact, &self.nl, &s.pos, &mut s.force, tally);
+        self.times.contact += clock.elapsed().as_secs_f64();
+        e
+    }
+
+    /// Stage 6: bond forces in bond-list order; the bond energy when `tally` (0 otherwise,
+    /// and 0 without a bond term).
+    fn bonds(&mut self, tally: bool) -> f64 {
+        let Some(bond) = self.bond else {
+            return 0.0;
+        };
+        let clock = Instant::now();
+        let s = &mut self.sys;
+        let e = bond_forces(&bond, &s.bonds, &s.pos, &mut s.force, tally);
+        self.times.bonds += clock.elapsed().as_secs_f64();
+        e
+    }
+
+    /// Stage 7: half kick `v += ½ dt F/m` with the new forces.
+    fn final_integrate(&mut self) {
+        let clock = Instant::now();
+        let dtf = 0.5 * self.dt / self.sys.mass;
+        for (v, f) in self.sys.vel.iter_mut().zip(&self.sys.force) {
+            *v += f * dtf;
+        }
+        self.times.integrate += clock.elapsed().as_secs_f64();
+    }
+
+    /// The state.
+    pub fn sys(&self) -> &System {
+        &self.sys
+    }
+
+    /// Reverse every velocity (`v → −v`), which keeps forces and lists valid: the
+    /// time-reversal check of velocity Verlet.
+    pub fn reverse_velocities(&mut self) {
+        self.sys.vel.iter_mut().for_each(|v| *v = -*v);
+    }
+
+    /// The state, given up.
+    pub fn into_sys(self) -> System {
+        self.sys
+    }
+
+    /// Steps taken.
+    pub fn steps_taken(&self) -> u64 {
+        self.step
+    }
+
+    /// Time step (τ).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The neighbour list.
+    pub fn neighbors(&self) -> &NeighborList {
+        &self.nl
+    }
+
+    /// Time spent per stage so far.
+    pub fn times(&self) -> StageTimes {
+        self.times
     }
 
     /// The contact term in use.
-    pub fn contact(&self) -> &Contact {
+    pub fn contact_term(&self) -> &Contact {
         &self.contact
     }
 

@@ -3,13 +3,16 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 
+use crate::forces::Potential;
 use crate::integrate::Engine;
 
 /// Where every joule is at one step (reduced units: ε, m σ/τ).
 ///
-/// `total = kinetic + contact + bond + broken` is conserved up to velocity Verlet's
-/// bounded O(dt²) error; `broken` is the sum of `φ_b(r)` of every bond at the moment it
-/// broke (LAMMPS tallies no such term).
+/// `total = kinetic + contact + bond + broken`, where `broken` is the sum of `φ_b(r)` of
+/// every bond at the moment it broke (LAMMPS tallies no such term). Without breaking the
+/// total is conserved up to velocity Verlet's bounded O(dt²) error. Each break adds a
+/// first-order error, the breaking defect (docs/model.md derives it); `defect` sums it
+/// over the breaks so far, and `total − defect` is conserved to O(dt²) with breaking on.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Ledger {
     pub step: u64,
@@ -19,31 +22,32 @@ pub struct Ledger {
     pub bond: f64,
     pub broken: f64,
     pub total: f64,
+    /// `Σ ½ κ (r_n − r_eq) |r_n − r_{n−1}|` over the bonds broken so far (ε).
+    pub defect: f64,
     pub momentum: [f64; 3],
     pub bonds: usize,
     pub breaks: usize,
 }
 
 impl Ledger {
-    /// The ledger of `engine` now. Its last force evaluation must have tallied energies.
-    pub fn of(engine: &Engine) -> Ledger {
-        debug_assert_eq!(
-            engine.potential_step, engine.step,
-            "energies not tallied at this step"
-        );
-        let s = &engine.sys;
+    /// The ledger of `engine` now, with `potential` the energies its last step (or its
+    /// setup) tallied.
+    pub fn of(engine: &Engine, potential: Potential) -> Ledger {
+        let s = engine.sys();
         let kinetic = 0.5 * s.mass * s.vel.iter().map(|v| v.norm_squared()).sum::<f64>();
         let momentum: Vector3<f64> = s.vel.iter().sum::<Vector3<f64>>() * s.mass;
         let broken = s.broken.iter().map(|b| b.energy).sum::<f64>();
-        let (contact, bond) = (engine.potential.contact, engine.potential.bond);
+        let defect = s.broken.iter().map(|b| b.defect).sum::<f64>();
+        let (contact, bond) = (potential.contact, potential.bond);
         Ledger {
-            step: engine.step,
-            time: engine.step as f64 * engine.dt,
+            step: engine.steps_taken(),
+            time: engine.steps_taken() as f64 * engine.dt(),
             kinetic,
             contact,
             bond,
             broken,
             total: kinetic + contact + bond + broken,
+            defect,
             momentum: momentum.into(),
             bonds: s.bonds.len(),
             breaks: s.broken.len(),
@@ -53,5 +57,12 @@ impl Ledger {
     /// Relative error of the total against a reference ledger: `|E − E₀| / |E₀|`.
     pub fn relative_error(&self, reference: &Ledger) -> f64 {
         (self.total - reference.total).abs() / reference.total.abs().max(f64::MIN_POSITIVE)
+    }
+
+    /// Relative error of `total − defect` against a reference ledger: what is left of
+    /// the error once the breaking defect is accounted for, O(dt²).
+    pub fn relative_error_less_defect(&self, reference: &Ledger) -> f64 {
+        let (e, e0) = (self.total - self.defect, reference.total - reference.defect);
+        (e - e0).abs() / e0.abs().max(f64::MIN_POSITIVE)
     }
 }

@@ -79,6 +79,13 @@ impl NeighborList {
             .is_none_or(|x0| (x - x0).norm_squared() > 0.25 * self.skin * self.skin)
     }
 
+    /// True when some particle of `pos` has moved more than `skin / 2` since the last
+    /// build (or there was none): the neighbour decision.
+    pub fn needs_rebuild(&self, pos: &[Vector3<f64>]) -> bool {
+        pos.len() != self.at_build.len()
+            || pos.iter().enumerate().any(|(i, x)| self.moved_too_far(i, x))
+    }
+
     /// Rebuild from `pos` in O(N). Particles are binned into cubic cells at least
     /// `radius` wide (wider when they are spread thin, so that cells never outnumber 2N)
     /// by a counting sort, and their positions copied in cell order so that each cell is

@@ -23,7 +23,7 @@ use serde::Serialize;
 
 use crate::checkpoint::{self, Checkpoint};
 use crate::error::Error;
-use crate::integrate::{Engine, StageTimes};
+use crate::integrate::{Engine, Resume, StageTimes};
 use crate::io::atomic::{self, Stream};
 use crate::io::{dump, thermo};
 use crate::ledger::Ledger;
@@ -125,8 +125,8 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
         opts,
     };
     let r = &scene.run;
-    let engine = Engine::new(sys, &scene.material, scene.breaking(), r.dt, r.skin);
-    let first = Ledger::of(&engine);
+    let (engine, potential) = Engine::new(sys, &scene.setup());
+    let first = Ledger::of(&engine, potential);
     let mut files = Files {
         thermo: Stream::create(&staging.join("thermo.tsv"))?,
         dump: match r.dump_every {
@@ -140,10 +140,10 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
         thermo::write_row(w, &first, &first)
     })?;
     if let Some(d) = files.dump.as_mut() {
-        d.put(|w| dump::write_frame(w, 0, &engine.sys))?;
+        d.put(|w| dump::write_frame(w, 0, engine.sys()))?;
     }
     let progress = Progress {
-        bonds_initial: engine.sys.bonds.len(),
+        bonds_initial: engine.sys().bonds.len(),
         first,
         last: first,
         max_err: 0.0,
@@ -196,20 +196,19 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
     sys.bonds = ck.bonds.into_owned();
     sys.broken = ck.broken.into_owned();
     let r = &scene.run;
-    let engine = Engine::resume(
+    let (engine, _) = Engine::resume(
         sys,
-        &scene.material,
-        scene.breaking(),
-        r.dt,
-        r.skin,
-        ck.step,
-        &ck.at_build,
-        ck.builds,
+        &scene.setup(),
+        Resume {
+            step: ck.step,
+            at_build: &ck.at_build,
+            builds: ck.builds,
+        },
     );
     let same = |a: &Vector3<f64>, b: &Vector3<f64>| {
         a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
     };
-    if let Some(i) = (0..ck.force.len()).find(|&i| !same(&engine.sys.force[i], &ck.force[i])) {
+    if let Some(i) = (0..ck.force.len()).find(|&i| !same(&engine.sys().force[i], &ck.force[i])) {
         return Err(Error::Run(format!(
             "{shown}: the force on particle {} recomputed at step {} differs from the saved one; this build cannot continue the run bit-identically",
             i + 1,
@@ -335,18 +334,18 @@ impl Job<'_> {
                 .map_err(|e| written(e, &p, 0))?;
         }
         let bar = progress_bar(steps, self.opts.progress);
-        bar.set_position(engine.step);
+        bar.set_position(engine.steps_taken());
         let tolerance = 0.05;
-        for step in engine.step + 1..=steps {
+        for step in engine.steps_taken() + 1..=steps {
             let tally = step % r.thermo_every == 0 || step == steps;
             let dump_now = r.dump_every > 0 && step % r.dump_every == 0;
             // Every step that writes output is checked first, so no output holds a
             // non-finite value or a state past a ledger jump (NaN propagates, so a blow-up
             // between outputs is caught at the next one).
             let check = tally || dump_now;
-            engine.step(check);
+            let done = engine.step(check);
             let output_clock = Instant::now();
-            if check {
+            if let Some(potential) = done.potential {
                 if let Some((i, what)) = engine.first_non_finite() {
                     return Err(self.failed(blow_up(
                         step,
@@ -356,11 +355,11 @@ impl Job<'_> {
                         dt,
                     )));
                 }
-                let now = Ledger::of(&engine);
+                let now = Ledger::of(&engine, potential);
                 let err = now.relative_error(&p.first);
                 if !err.is_finite() || err > tolerance {
                     let i = engine
-                        .sys
+                        .sys()
                         .force
                         .iter()
                         .enumerate()
@@ -391,7 +390,7 @@ impl Job<'_> {
                 }
             }
             if let Some(d) = files.dump.as_mut().filter(|_| dump_now) {
-                d.put(|w| dump::write_frame(w, step, &engine.sys))
+                d.put(|w| dump::write_frame(w, step, engine.sys()))
                     .map_err(|e| written(e, &p, step))?;
             }
             if step % 64 == 0 {
@@ -429,7 +428,7 @@ impl Job<'_> {
             }
         }
         bar.finish_and_clear();
-        let step = engine.step;
+        let step = engine.steps_taken();
         files.thermo.sync().map_err(|e| written(e, &p, step))?;
         if let Some(d) = files.dump.as_mut() {
             d.sync().map_err(|e| written(e, &p, step))?;
@@ -461,12 +460,12 @@ impl Job<'_> {
             Some(d) => d.sync()?,
             None => 0,
         };
-        let s = &engine.sys;
+        let s = engine.sys();
         let ck = Checkpoint {
             scene: self.scene.to_toml(),
-            step: engine.step,
+            step: engine.steps_taken(),
             bonds_initial: p.bonds_initial as u64,
-            builds: engine.nl.builds,
+            builds: engine.neighbors().builds,
             max_err: p.max_err,
             wall_seconds: p.wall_before + started.elapsed().as_secs_f64(),
             thermo_len,
@@ -476,12 +475,12 @@ impl Job<'_> {
             pos: (&s.pos[..]).into(),
             vel: (&s.vel[..]).into(),
             force: (&s.force[..]).into(),
-            at_build: engine.nl.positions_at_build().into(),
+            at_build: engine.neighbors().positions_at_build().into(),
             bonds: (&s.bonds[..]).into(),
             broken: (&s.broken[..]).into(),
         };
         checkpoint::save(&self.staging, &ck, 2)?;
-        p.checkpoint = Some(engine.step);
+        p.checkpoint = Some(engine.steps_taken());
         Ok(())
     }
 
@@ -492,10 +491,10 @@ impl Job<'_> {
         step: u64,
     ) -> Result<Option<crate::analysis::Analysis>, Error> {
         let dir = &self.staging;
-        crate::analysis::write_final(dir, &engine.sys, step)?;
+        crate::analysis::write_final(dir, engine.sys(), step)?;
         match crate::analysis::Impact::of(self.scene) {
             Ok(_) => {
-                let snap = crate::analysis::snapshot_of(&engine.sys, step);
+                let snap = crate::analysis::snapshot_of(engine.sys(), step);
                 let a =
                     crate::analysis::analyze(self.scene, &snap, step as f64 * self.scene.run.dt)?;
                 a.write(dir, &snap)?;
@@ -514,26 +513,26 @@ impl Job<'_> {
         analysis: Option<crate::analysis::Analysis>,
     ) -> Result<Summary, Error> {
         let wall = p.wall_before + started.elapsed().as_secs_f64();
-        let complete = engine.step == self.scene.steps();
+        let complete = engine.steps_taken() == self.scene.steps();
         Ok(Summary {
             scene: self.scene.name.clone(),
             complete,
-            particles: engine.sys.len(),
+            particles: engine.sys().len(),
             bonds_initial: p.bonds_initial,
-            bonds_final: engine.sys.bonds.len(),
-            bonds_broken: engine.sys.broken.len(),
+            bonds_final: engine.sys().bonds.len(),
+            bonds_broken: engine.sys().broken.len(),
             steps: self.scene.steps(),
-            steps_done: engine.step,
+            steps_done: engine.steps_taken(),
             dt: self.scene.run.dt,
             initial: p.first,
             last: p.last,
             max_relative_ledger_error: p.max_err,
             stability: self.stab,
-            neighbor_builds: engine.nl.builds,
-            stage_seconds: engine.times,
+            neighbor_builds: engine.neighbors().builds,
+            stage_seconds: engine.times(),
             output_seconds: p.output_seconds,
             wall_seconds: wall,
-            atom_steps_per_second: engine.sys.len() as f64 * engine.step as f64 / wall.max(1e-9),
+            atom_steps_per_second: engine.sys().len() as f64 * engine.steps_taken() as f64 / wall.max(1e-9),
             units: self.scene.units()?,
             analysis,
         })

@@ -14,8 +14,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::build::{seed_velocities, Shape};
 use crate::error::Error;
-use crate::integrate::Breaking;
-use crate::model::{BondPair, BreakRule, Material};
+use crate::integrate::Setup;
+use crate::model::{BondPair, Breaking, Material};
 use crate::neighbor::NeighborList;
 use crate::system::System;
 use crate::units::UnitsSpec;
@@ -37,7 +37,7 @@ pub struct Scene {
     pub material: Material,
     /// Bond failure; absent means bonds never break (and no break check runs).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub breaking: Option<BreakingSpec>,
+    pub breaking: Option<Breaking>,
     /// Time stepping and output schedule.
     pub run: RunSpec,
     /// The bodies, in build order (particle ids 1..N follow it).
@@ -46,17 +46,6 @@ pub struct Scene {
     /// Physical meaning of the reduced units (optional; see [`crate::units`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub units: Option<UnitsSpec>,
-}
-
-/// `[breaking]`: bonds longer than `r_cut` break under `rule`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BreakingSpec {
-    /// Failure length r_cut (σ), > r_eq.
-    pub r_cut: f64,
-    /// `"lammps"` (default; LAMMPS fix bond/break) or `"all"`.
-    #[serde(default)]
-    pub rule: BreakRule,
 }
 
 /// `[run]`: time step, duration and output intervals.
@@ -209,12 +198,14 @@ impl Scene {
         }
     }
 
-    /// Breaking settings, when the scene has them.
-    pub fn breaking(&self) -> Option<Breaking> {
-        self.breaking.map(|b| Breaking {
-            r_cut: b.r_cut,
-            rule: b.rule,
-        })
+    /// What the engine integrates with: material, breaking, dt and skin.
+    pub fn setup(&self) -> Setup {
+        Setup {
+            material: self.material,
+            breaking: self.breaking,
+            dt: self.run.dt,
+            skin: self.run.skin,
+        }
     }
 
     /// Check every field; the error names the first bad one and what is allowed.

@@ -4,14 +4,16 @@ use nalgebra::Vector3;
 
 use crate::model::BondPair;
 
-/// A bond that broke: its ends (0-based), the step it broke at and the energy `φ_b(r)` it
-/// carried off, at its length `r` then.
+/// A bond that broke: its ends (0-based), the step it broke at, the energy `φ_b(r)` it
+/// carried off at its length `r` then, and its breaking defect (see
+/// [`crate::ledger::Ledger::defect`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BrokenBond {
     pub bond: BondPair,
     pub step: u64,
     pub length: f64,
     pub energy: f64,
+    pub defect: f64,
 }
 
 /// Everything the integrator advances. Particle `k` (0-based) has id `k + 1`.

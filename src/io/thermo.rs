@@ -6,8 +6,10 @@ use super::float;
 use crate::ledger::Ledger;
 
 /// Column names of the thermo table, in order. Energies in ε, time in τ, momentum in
-/// m σ/τ; `rel_error` is `|E − E₀| / |E₀|` of the ledger total.
-pub const COLUMNS: [&str; 13] = [
+/// m σ/τ; `rel_error` is `|E − E₀| / |E₀|` of the ledger total, `defect` the breaking
+/// defect summed over the breaks so far, and `rel_error_less_defect` the relative error of
+/// `total − defect`, which closes to O(dt²) with breaking on.
+pub const COLUMNS: [&str; 15] = [
     "step",
     "time",
     "kinetic",
@@ -16,6 +18,8 @@ pub const COLUMNS: [&str; 13] = [
     "broken",
     "total",
     "rel_error",
+    "defect",
+    "rel_error_less_defect",
     "px",
     "py",
     "pz",
@@ -39,6 +43,8 @@ pub fn write_row(w: &mut impl Write, l: &Ledger, first: &Ledger) -> std::io::Res
         float(l.broken),
         float(l.total),
         float(l.relative_error(first)),
+        float(l.defect),
+        float(l.relative_error_less_defect(first)),
         float(l.momentum[0]),
         float(l.momentum[1]),
         float(l.momentum[2]),

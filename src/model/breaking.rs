@@ -3,6 +3,18 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+/// Bond failure, the scene's `[breaking]` section: bonds longer than `r_cut` break under
+/// `rule`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Breaking {
+    /// Failure length r_cut (σ), > r_eq.
+    pub r_cut: f64,
+    /// `"lammps"` (default; LAMMPS fix bond/break) or `"all"`.
+    #[serde(default)]
+    pub rule: BreakRule,
+}
+
 /// How over-stretched bonds are removed at a break check. A bond is over-stretched when
 /// its squared length is strictly greater than `r_cut²` (at exactly `r_cut` it holds).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

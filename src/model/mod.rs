@@ -6,6 +6,6 @@ mod contact;
 mod params;
 
 pub use bond::Bond;
-pub use breaking::{bond_rsq, BondPair, BreakRule, Nominations};
+pub use breaking::{bond_rsq, BondPair, BreakRule, Breaking, Nominations};
 pub use contact::Contact;
 pub use params::Material;

@@ -164,7 +164,9 @@ impl Checkpoint<'_> {
         }
         fn ledger(p: &mut impl Write, l: &Ledger) -> std::io::Result<()> {
             u64s(p, l.step)?;
-            for v in [l.time, l.kinetic, l.contact, l.bond, l.broken, l.total, l.defect] {
+            for v in [
+                l.time, l.kinetic, l.contact, l.bond, l.broken, l.total, l.defect,
+            ] {
                 f64s(p, v)?;
             }
             l.momentum.iter().try_for_each(|c| f64s(p, *c))?;

@@ -83,7 +83,10 @@ impl NeighborList {
     /// build (or there was none): the neighbour decision.
     pub fn needs_rebuild(&self, pos: &[Vector3<f64>]) -> bool {
         pos.len() != self.at_build.len()
-            || pos.iter().enumerate().any(|(i, x)| self.moved_too_far(i, x))
+            || pos
+                .iter()
+                .enumerate()
+                .any(|(i, x)| self.moved_too_far(i, x))
     }
 
     /// Rebuild from `pos` in O(N). Particles are binned into cubic cells at least

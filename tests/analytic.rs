@@ -2,9 +2,9 @@
 //! both branches of the pair potential, and the energy a breaking bond carries off.
 
 use hvi_dem::build::Shape;
-use hvi_dem::integrate::{Breaking, Engine};
+use hvi_dem::integrate::{Engine, Setup};
 use hvi_dem::ledger::Ledger;
-use hvi_dem::model::{BreakRule, Material};
+use hvi_dem::model::{BreakRule, Breaking, Material};
 use hvi_dem::scene::{Body, RunSpec, Scene};
 
 /// Two particles on the x axis, `r0` σ apart, approaching at relative speed `v` (σ/τ),
@@ -16,7 +16,7 @@ fn pair_engine(
     kappa: f64,
     dt: f64,
     breaking: Option<Breaking>,
-) -> Engine {
+) -> (Engine, hvi_dem::forces::Potential) {
     let scene = Scene {
         name: "pair".into(),
         seed: 0,
@@ -49,11 +49,17 @@ fn pair_engine(
         }],
     };
     let sys = scene.build().expect("valid pair");
-    Engine::new(sys, &scene.material, breaking, dt, 0.3)
+    let setup = Setup {
+        material: scene.material,
+        breaking,
+        dt,
+        skin: 0.3,
+    };
+    Engine::new(sys, &setup)
 }
 
 fn separation(e: &Engine) -> f64 {
-    (e.sys.pos[1] - e.sys.pos[0]).norm()
+    (e.sys().pos[1] - e.sys().pos[0]).norm()
 }
 
 /// `φ_c(r) = 4ε[(σ/r)^12 − (σ/r)^6] + ε` for r < r_eq (ε = σ = 1), written out here so
@@ -77,7 +83,7 @@ fn head_on_pair_reaches_the_energy_balance_closest_approach() {
         let target = 0.5 * 0.5 * v * v;
         // Contact takes about a lattice spacing at speed v; 20 000 steps across it.
         let dt = 1.0 / (v * 20_000.0);
-        let mut e = pair_engine(r_eq, v, false, 0.0, dt, None);
+        let (mut e, _) = pair_engine(r_eq, v, false, 0.0, dt, None);
         let mut r = vec![separation(&e)];
         while r.len() < 3 || r[r.len() - 1] <= r[r.len() - 2] {
             e.step(false);
@@ -167,7 +173,7 @@ fn bonded_pair_period_matches_quadrature_over_both_branches() {
 
         let dt = period / 20_000.0;
         // Start just inside r_eq moving apart; it crosses r_eq outward once per period.
-        let mut e = pair_engine(r_eq, -v, true, kappa, dt, None);
+        let (mut e, _) = pair_engine(r_eq, -v, true, kappa, dt, None);
         let mut crossings = Vec::new();
         let mut prev = separation(&e);
         let mut t = 0.0;
@@ -198,12 +204,13 @@ fn a_break_moves_phi_b_at_that_step_into_broken_energy() {
         let dt = 1e-3;
         // Flying apart fast enough to overcome the bond: ½μv² > ½κ(r_cut − r_eq)².
         let v = -2.0 * (kappa / 0.5).sqrt() * (r_cut - r_eq);
-        let mut e = pair_engine(r_eq, v, true, kappa, dt, Some(Breaking { r_cut, rule }));
-        let mut prev_ledger = Ledger::of(&e);
+        let e = pair_engine(r_eq, v, true, kappa, dt, Some(Breaking { r_cut, rule }));
+        let (mut e, potential) = e;
+        let mut prev_ledger = Ledger::of(&e, potential);
         let mut prev_r = separation(&e);
         loop {
-            e.step(true);
-            let l = Ledger::of(&e);
+            let t = e.step(true);
+            let l = Ledger::of(&e, t.potential.unwrap());
             let r = separation(&e);
             if l.breaks == 1 {
                 assert!(
@@ -224,7 +231,19 @@ fn a_break_moves_phi_b_at_that_step_into_broken_energy() {
                 assert!(prev_ledger.bond > 0.0);
                 let defect = 0.5 * kappa * (r - r_eq) * (r - prev_r);
                 let jump = l.total - prev_ledger.total;
-                eprintln!("{rule:?}: break at step {} r = {r:.6}, booked {:.6e} = φ_b(r), ledger jump {jump:.4e}, predicted defect {defect:.4e}", e.step, l.broken);
+                eprintln!("{rule:?}: break at step {} r = {r:.6}, booked {:.6e} = φ_b(r), ledger jump {jump:.4e}, predicted defect {defect:.4e}, booked defect {:.4e}", e.steps_taken(), l.broken, l.defect);
+                // The engine books the same defect, from r_{n−1} recomputed by undoing
+                // the drift, and the total less it jumps by far less than the defect.
+                assert!(
+                    (l.defect - defect).abs() <= 1e-9 * defect,
+                    "{rule:?}: booked defect {:.6e} vs {defect:.6e}",
+                    l.defect
+                );
+                let closed = (l.total - l.defect) - (prev_ledger.total - prev_ledger.defect);
+                assert!(
+                    closed.abs() < 0.05 * defect,
+                    "{rule:?}: total − defect jumps by {closed:.3e} (defect {defect:.3e})"
+                );
                 assert!(jump > 0.0, "the break step gains energy");
                 assert!(
                     (jump - defect).abs() < 0.05 * defect,
@@ -232,7 +251,7 @@ fn a_break_moves_phi_b_at_that_step_into_broken_energy() {
                 );
                 break;
             }
-            assert!(e.step < 100_000, "the bond never broke");
+            assert!(e.steps_taken() < 100_000, "the bond never broke");
             prev_ledger = l;
             prev_r = r;
         }

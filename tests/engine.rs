@@ -68,22 +68,18 @@ fn same_scene_gives_byte_identical_output() {
 fn isolated_impact_conserves_momentum_and_ledger() {
     let scene = small_impact();
     let sys = scene.build().unwrap();
-    let mut engine = Engine::new(
-        sys,
-        &scene.material,
-        scene.breaking(),
-        scene.run.dt,
-        scene.run.skin,
-    );
-    let first = Ledger::of(&engine);
-    let p_scale: f64 = engine.sys.vel.iter().map(|v| v.norm()).sum::<f64>() * engine.sys.mass;
+    let (mut engine, potential) = Engine::new(sys, &scene.setup());
+    let first = Ledger::of(&engine, potential);
+    let s = engine.sys();
+    let p_scale: f64 = s.vel.iter().map(|v| v.norm()).sum::<f64>() * s.mass;
+    let mut last = first;
     let mut worst_p: f64 = 0.0;
     let mut worst_e: f64 = 0.0;
     for step in 1..=scene.steps() {
-        let tally = step % 50 == 0;
-        engine.step(tally);
-        if tally {
-            let l = Ledger::of(&engine);
+        let tally = step % 50 == 0 || step == scene.steps();
+        if let Some(potential) = engine.step(tally).potential {
+            let l = Ledger::of(&engine, potential);
+            last = l;
             let dp = (0..3)
                 .map(|k| (l.momentum[k] - first.momentum[k]).abs())
                 .fold(0.0, f64::max);
@@ -91,7 +87,6 @@ fn isolated_impact_conserves_momentum_and_ledger() {
             worst_e = worst_e.max(l.relative_error(&first));
         }
     }
-    let last = Ledger::of(&engine);
     assert!(last.breaks > 100, "only {} breaks", last.breaks);
     // Pair forces cancel exactly only up to the rounding of each sum: a few ulp per step.
     assert!(worst_p < 1e-13, "momentum drift {worst_p:e} of Σ m|v|");
@@ -109,15 +104,13 @@ fn without_breaking_the_ledger_is_second_order() {
     for dt in [0.001, 0.0005] {
         scene.run.dt = dt;
         let sys = scene.build().unwrap();
-        let mut engine = Engine::new(sys, &scene.material, None, dt, scene.run.skin);
-        let first = Ledger::of(&engine);
+        let (mut engine, potential) = Engine::new(sys, &scene.setup());
+        let first = Ledger::of(&engine, potential);
         let steps = (0.5 / dt).round() as u64;
         let mut worst: f64 = 0.0;
         for step in 1..=steps {
-            let tally = step % 10 == 0;
-            engine.step(tally);
-            if tally {
-                worst = worst.max(Ledger::of(&engine).relative_error(&first));
+            if let Some(potential) = engine.step(step % 10 == 0).potential {
+                worst = worst.max(Ledger::of(&engine, potential).relative_error(&first));
             }
         }
         errs.push(worst);

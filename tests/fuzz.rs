@@ -142,8 +142,7 @@ fn exercise(scene: &Scene) {
         return;
     }
     if let Ok(sys) = scene.build() {
-        let r = &scene.run;
-        let mut e = Engine::new(sys, &scene.material, scene.breaking(), r.dt, r.skin);
+        let (mut e, _) = Engine::new(sys, &scene.setup());
         for _ in 0..3 {
             e.step(true);
         }

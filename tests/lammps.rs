@@ -125,14 +125,12 @@ fn force_checks(r: &Runs) -> [(f64, f64); 2] {
         })
         .collect();
     let (pos, bonds) = (sys.pos.clone(), sys.bonds.clone());
-    let e = hvi_dem::integrate::Engine::new(
-        sys,
-        &r.scene.material,
-        None,
-        r.scene.run.dt,
-        r.scene.run.skin,
-    );
-    let mine: Vec<[f64; 3]> = e.sys.force.iter().map(|f| [f.x, f.y, f.z]).collect();
+    let setup = hvi_dem::integrate::Setup {
+        breaking: None,
+        ..r.scene.setup()
+    };
+    let (e, _) = hvi_dem::integrate::Engine::new(sys, &setup);
+    let mine: Vec<[f64; 3]> = e.sys().force.iter().map(|f| [f.x, f.y, f.z]).collect();
     let last = force_error(r, &pos, &bonds, &mine, &r.serial.forces_last);
     [first, last]
 }

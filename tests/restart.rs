@@ -101,9 +101,10 @@ fn unusable_checkpoints_are_refused_with_their_reasons() {
         "{msg}"
     );
     assert!(
-        msg.contains(
-            "step-000000000000.ckpt refused: format version 9; this build reads version 1 only"
-        ),
+        msg.contains(&format!(
+            "step-000000000000.ckpt refused: format version 9; this build reads version {} only",
+            checkpoint::VERSION
+        )),
         "{msg}"
     );
     fs::write(&at50, b"HVIDEMCK").unwrap();

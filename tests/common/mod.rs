@@ -361,16 +361,16 @@ pub fn run_hvi(scene: &Scene) -> HviRun {
     let sys = scene.build().unwrap();
     let r = &scene.run;
     let steps = scene.steps();
-    let mut e = Engine::new(sys, &scene.material, scene.breaking(), r.dt, r.skin);
+    let (mut e, potential) = Engine::new(sys, &scene.setup());
     let frame = |e: &Engine| Frame {
-        step: e.step,
-        ids: (1..=e.sys.len() as u64).collect(),
-        types: e.sys.body.iter().map(|b| b + 1).collect(),
-        pos: e.sys.pos.iter().map(|p| [p.x, p.y, p.z]).collect(),
-        vel: e.sys.vel.iter().map(|p| [p.x, p.y, p.z]).collect(),
+        step: e.steps_taken(),
+        ids: (1..=e.sys().len() as u64).collect(),
+        types: e.sys().body.iter().map(|b| b + 1).collect(),
+        pos: e.sys().pos.iter().map(|p| [p.x, p.y, p.z]).collect(),
+        vel: e.sys().vel.iter().map(|p| [p.x, p.y, p.z]).collect(),
     };
     let bond_set = |e: &Engine| {
-        e.sys
+        e.sys()
             .bonds
             .iter()
             .map(|b| {
@@ -380,29 +380,30 @@ pub fn run_hvi(scene: &Scene) -> HviRun {
             .collect::<BTreeSet<_>>()
     };
     let range = |e: &Engine, m: &mut (f64, f64)| {
-        for b in &e.sys.bonds {
-            let l = (e.sys.pos[b.i as usize] - e.sys.pos[b.j as usize]).norm();
+        let s = e.sys();
+        for b in &s.bonds {
+            let l = (s.pos[b.i as usize] - s.pos[b.j as usize]).norm();
             *m = (m.0.min(l), m.1.max(l));
         }
     };
-    let forces0 = e.sys.force.iter().map(|f| [f.x, f.y, f.z]).collect();
+    let forces0 = e.sys().force.iter().map(|f| [f.x, f.y, f.z]).collect();
     let mut frames = vec![frame(&e)];
     let mut bonds = vec![(0, bond_set(&e))];
-    let mut thermo = vec![Ledger::of(&e)];
+    let mut thermo = vec![Ledger::of(&e, potential)];
     let mut breaks = Vec::new();
     let mut bond_range = (f64::INFINITY, 0.0);
     range(&e, &mut bond_range);
     for step in 1..=steps {
         let tally = step % r.thermo_every == 0 || step == steps;
-        let n = e.step(tally);
-        if n > 0 {
-            breaks.push((step, n));
+        let done = e.step(tally);
+        if done.breaks > 0 {
+            breaks.push((step, done.breaks));
         }
-        if e.sys.len() < 10 {
+        if e.sys().len() < 10 {
             range(&e, &mut bond_range);
         }
-        if tally {
-            thermo.push(Ledger::of(&e));
+        if let Some(potential) = done.potential {
+            thermo.push(Ledger::of(&e, potential));
         }
         if r.dump_every > 0 && step % r.dump_every == 0 {
             frames.push(frame(&e));

@@ -2,7 +2,7 @@
 //! at a fixed horizon against a dt/16 reference, and the largest ledger error, over a
 //! sweep of dt; least-squares order of each.
 
-use hvi_dem::integrate::Engine;
+use hvi_dem::integrate::{Engine, Setup};
 use hvi_dem::ledger::Ledger;
 use hvi_dem::scene::Scene;
 use nalgebra::Vector3;
@@ -41,14 +41,19 @@ pub struct Row {
 fn integrate(scene: &Scene, dt: f64, horizon: f64) -> (Vec<Vector3<f64>>, f64, u64) {
     let sys = scene.build().expect("valid convergence scene");
     let steps = (horizon / dt).round() as u64;
-    let mut e = Engine::new(sys, &scene.material, None, dt, scene.run.skin);
-    let first = Ledger::of(&e);
+    let setup = Setup {
+        breaking: None,
+        dt,
+        ..scene.setup()
+    };
+    let (mut e, potential) = Engine::new(sys, &setup);
+    let first = Ledger::of(&e, potential);
     let mut worst: f64 = 0.0;
     for _ in 0..steps {
-        e.step(true);
-        worst = worst.max(Ledger::of(&e).relative_error(&first));
+        let potential = e.step(true).potential.unwrap();
+        worst = worst.max(Ledger::of(&e, potential).relative_error(&first));
     }
-    (e.sys.pos, worst, steps)
+    (e.into_sys().pos, worst, steps)
 }
 
 /// The sweep `dt_max / 2^k`, k = 0..levels, against a reference at the smallest dt / 16.
@@ -94,6 +99,8 @@ pub struct BreakRow {
     pub ledger_change: f64,
     /// The breaking defect summed over every break (ε), see `super::break_defect`.
     pub defect: f64,
+    /// The defect the engine booked (ε), `Ledger::defect` at the horizon.
+    pub booked_defect: f64,
     pub breaks: usize,
     /// `|E(0)|` (ε).
     pub e0: f64,
@@ -105,23 +112,31 @@ pub fn breaking_sweep(scene: &Scene, dts: &[f64], horizon: f64) -> Vec<BreakRow>
     dts.iter()
         .map(|&dt| {
             let sys = scene.build().expect("valid breaking scene");
-            let mut e = Engine::new(sys, &scene.material, scene.breaking(), dt, scene.run.skin);
-            let first = Ledger::of(&e);
+            let (mut e, potential) = Engine::new(
+                sys,
+                &Setup {
+                    dt,
+                    ..scene.setup()
+                },
+            );
+            let first = Ledger::of(&e, potential);
             let mut defect = 0.0;
             let mut before = Vec::new();
             let steps = (horizon / dt).round() as u64;
-            for n in 1..=steps {
-                before.clone_from(&e.sys.pos);
-                let k = e.sys.broken.len();
-                e.step(n == steps);
+            let mut last = first;
+            for _ in 1..=steps {
+                before.clone_from(&e.sys().pos);
+                let k = e.sys().broken.len();
+                let potential = e.step(true).potential.unwrap();
+                last = Ledger::of(&e, potential);
                 defect += super::break_defect(&e, &before, k);
             }
-            let last = Ledger::of(&e);
             BreakRow {
                 dt,
                 ledger_change: last.total - first.total,
                 defect,
-                breaks: e.sys.broken.len(),
+                booked_defect: last.defect,
+                breaks: e.sys().broken.len(),
                 e0: first.total.abs(),
             }
         })

@@ -57,32 +57,42 @@ pub struct Measured {
 ///   rounding of the sum P itself (`ε N_p Σ m|v_i|`, twice):
 ///   `|P(t) − P(0)| ≤ ε Σ_steps (Σ m|v_i| + dt Σ |F_i|) + 2 ε N_p Σ m|v_i|`.
 pub fn measure(case: &Case, fixed_steps: Option<u64>) -> Measured {
-    let (mut engine, st) = case.engine(true);
+    let (mut engine, potential, st) = case.engine(true);
     let omega = st.omega_bond.max(st.omega_contact);
-    let first = Ledger::of(&engine);
+    let first = Ledger::of(&engine, potential);
     let e_int = internal_energy(&engine, &first);
-    let dtw = engine.dt * omega;
-    let steps = fixed_steps.unwrap_or_else(|| case.steps(engine.dt, MAX_STEPS));
+    let dtw = engine.dt() * omega;
+    let steps = fixed_steps.unwrap_or_else(|| case.steps(engine.dt(), MAX_STEPS));
     let p0 = Vector3::from(first.momentum);
     let mut before: Vec<Vector3<f64>> = Vec::new();
     let (mut defect, mut worst, mut max_ratio) = (0.0, f64::MIN, 0.0f64);
     let (mut p_budget, mut worst_p, mut max_p_ratio) = (0.0, f64::MIN, 0.0f64);
     let mut momentum_relative: f64 = 0.0;
     for n in 1..=steps {
-        before.clone_from(&engine.sys.pos);
-        let k = engine.sys.broken.len();
-        engine.step(true);
+        before.clone_from(&engine.sys().pos);
+        let k = engine.sys().broken.len();
+        let potential = engine.step(true).potential.unwrap();
         defect += break_defect(&engine, &before, k);
-        let l = Ledger::of(&engine);
+        let l = Ledger::of(&engine, potential);
+        // The engine books the defect itself; it must agree with this independent sum up
+        // to the rounding of |r_n − r_{n−1}|, a small difference of lengths near 1.5 σ
+        // (the engine recomputes r_{n−1} by undoing the drift): ε·r·κ·(r − r_eq) per break.
+        let rounding = 1e-13 * case.kappa * l.breaks as f64;
+        assert!(
+            (l.defect - defect).abs() <= 1e-9 * defect + rounding,
+            "step {n}: booked defect {:e} vs {defect:e}",
+            l.defect
+        );
         let de = (l.total - first.total).abs();
         let roundoff = n as f64 * f64::EPSILON * (first.total.abs() + 1.0);
         worst = worst.max(de - (C * dtw * dtw * e_int + defect + roundoff));
         max_ratio =
             max_ratio.max((de - defect).max(0.0) / (dtw * dtw * e_int).max(f64::MIN_POSITIVE));
-        let p_sum = engine.sys.vel.iter().map(|v| v.norm()).sum::<f64>() * engine.sys.mass;
-        let f_sum = engine.sys.force.iter().map(|f| f.norm()).sum::<f64>();
-        p_budget += f64::EPSILON * (p_sum + engine.dt * f_sum);
-        let summing = 2.0 * f64::EPSILON * engine.sys.len() as f64 * p_sum;
+        let s = engine.sys();
+        let p_sum = s.vel.iter().map(|v| v.norm()).sum::<f64>() * s.mass;
+        let f_sum = s.force.iter().map(|f| f.norm()).sum::<f64>();
+        p_budget += f64::EPSILON * (p_sum + engine.dt() * f_sum);
+        let summing = 2.0 * f64::EPSILON * s.len() as f64 * p_sum;
         let dp = (Vector3::from(l.momentum) - p0).norm();
         worst_p = worst_p.max(dp - p_budget - summing);
         max_p_ratio = max_p_ratio.max(dp / (p_budget + summing));
@@ -93,11 +103,11 @@ pub fn measure(case: &Case, fixed_steps: Option<u64>) -> Measured {
         max_ratio,
         worst_momentum_excess: worst_p,
         momentum_relative,
-        breaks: engine.sys.broken.len(),
+        breaks: engine.sys().broken.len(),
         report: format!(
             "{} particles, {steps} steps, dt·ω_max = {dtw:.3}, E_int = {e_int:.4e}, breaks {}, breaking defect {defect:.3e}, max (|ΔE| − D)/((dtω)² E_int) = {max_ratio:.3}, max |ΔP|/budget = {max_p_ratio:.3}",
-            engine.sys.len(),
-            engine.sys.broken.len()
+            engine.sys().len(),
+            engine.sys().broken.len()
         ),
     }
 }
@@ -110,17 +120,17 @@ pub fn measure(case: &Case, fixed_steps: Option<u64>) -> Measured {
 /// (verification/README.md); growth at N = 1600 is exponential, so the bound is stated
 /// only up to N = 400.
 pub fn reversal_error(case: &Case, n: u64) -> (f64, f64) {
-    let (mut engine, _) = case.engine(false);
-    let x0 = engine.sys.pos.clone();
+    let (mut engine, _, _) = case.engine(false);
+    let x0 = engine.sys().pos.clone();
     for _ in 0..n {
         engine.step(false);
     }
-    engine.sys.vel.iter_mut().for_each(|v| *v = -*v);
+    engine.reverse_velocities();
     for _ in 0..n {
         engine.step(false);
     }
     let dx = engine
-        .sys
+        .sys()
         .pos
         .iter()
         .zip(&x0)

@@ -3,10 +3,11 @@
 #![allow(dead_code)]
 
 use hvi_dem::build::Shape;
-use hvi_dem::integrate::Engine;
+use hvi_dem::forces::Potential;
+use hvi_dem::integrate::{Engine, Setup};
 use hvi_dem::ledger::Ledger;
-use hvi_dem::model::{BreakRule, Material};
-use hvi_dem::scene::{Body, BreakingSpec, RunSpec, Scene};
+use hvi_dem::model::{BreakRule, Breaking, Material};
+use hvi_dem::scene::{Body, RunSpec, Scene};
 use hvi_dem::stability::{effective_relative_speed, stability, Stability};
 use nalgebra::Vector3;
 use rand::Rng;
@@ -147,7 +148,7 @@ impl Case {
             seed: self.seed,
             units: None,
             material: self.material(),
-            breaking: breaking.then(|| BreakingSpec {
+            breaking: breaking.then(|| Breaking {
                 r_cut: self.r_cut(),
                 rule: self.rule,
             }),
@@ -164,8 +165,9 @@ impl Case {
         }
     }
 
-    /// The engine at step 0 with dt = `dt_frac` × the accuracy bound, and that bound.
-    pub fn engine(&self, breaking: bool) -> (Engine, Stability) {
+    /// The engine at step 0 with dt = `dt_frac` × the accuracy bound, its step-0
+    /// potential energy, and that bound.
+    pub fn engine(&self, breaking: bool) -> (Engine, Potential, Stability) {
         let scene = self.scene(breaking);
         let sys = scene.build().expect("generated scenes are valid");
         let st = stability(
@@ -173,8 +175,12 @@ impl Case {
             effective_relative_speed(&scene.material, &sys),
         );
         let dt = self.dt_frac * st.dt_accurate;
-        let engine = Engine::new(sys, &scene.material, scene.breaking(), dt, scene.run.skin);
-        (engine, st)
+        let setup = Setup {
+            dt,
+            ..scene.setup()
+        };
+        let (engine, potential) = Engine::new(sys, &setup);
+        (engine, potential, st)
     }
 
     /// Steps to cover the approach and the collision: time to close the gap plus two
@@ -189,7 +195,7 @@ impl Case {
 /// Internal energy: the ledger total minus the kinetic energy of the centre-of-mass
 /// motion (both conserved), the energy scale the integrator can disturb.
 pub fn internal_energy(engine: &Engine, ledger: &Ledger) -> f64 {
-    let s = &engine.sys;
+    let s = engine.sys();
     let p = Vector3::from(ledger.momentum);
     let m_total = s.mass * s.len() as f64;
     ledger.total - 0.5 * p.norm_squared() / m_total
@@ -204,7 +210,7 @@ pub fn break_defect(engine: &Engine, before: &[Vector3<f64>], first_new: usize) 
     let Some(bond) = engine.bond() else {
         return 0.0;
     };
-    engine.sys.broken[first_new..]
+    engine.sys().broken[first_new..]
         .iter()
         .map(|b| {
             let (i, j) = (b.bond.i as usize, b.bond.j as usize);

@@ -178,3 +178,64 @@ fn a_thermo_table_shorter_than_its_checkpoint_is_refused() {
     assert_eq!(e.to_string(), want);
     fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Steps (1-based) after which some intact bond is longer than r_cut: at those steps an
+/// over-stretched bond survived the break rule and was applied in the bond stage.
+fn survivor_steps(scene: &hvi_dem::scene::Scene) -> Vec<u64> {
+    let (mut e, _) = hvi_dem::integrate::Engine::new(scene.build().unwrap(), &scene.setup());
+    let cutsq = scene.breaking.unwrap().r_cut.powi(2);
+    (1..=scene.steps())
+        .filter(|_| {
+            e.step(false);
+            let s = e.sys();
+            s.bonds
+                .iter()
+                .any(|b| (s.pos[b.i as usize] - s.pos[b.j as usize]).norm_squared() > cutsq)
+        })
+        .collect()
+}
+
+/// Stop after every step K of `name` and resume: each resumed run must end byte-identical
+/// to the uninterrupted one (thermo, dump, final state, bonds, analysis). Two workers.
+fn resume_at_every_step(name: &str) {
+    let dir = scratch(&format!("restart-every-{name}"));
+    let scene = scene(&format!("{name}.toml"));
+    let full = dir.join("full");
+    reference(&scene, &full);
+    let steps = scene.steps();
+    std::thread::scope(|s| {
+        for worker in 0..2u64 {
+            let (dir, full, scene) = (&dir, &full, &scene);
+            s.spawn(move || {
+                for k in (1..steps).filter(|k| k % 2 == worker) {
+                    let out = dir.join(format!("stop-{k}"));
+                    let s = run(scene, &out, &stop_at(k)).unwrap();
+                    assert_eq!(s.steps_done, k);
+                    resume(&out, &RunOptions::default())
+                        .unwrap_or_else(|e| panic!("{name}: resume after step {k}: {e}"));
+                    assert_same_output(full, &out);
+                    fs::remove_dir_all(&out).unwrap();
+                }
+            });
+        }
+    });
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn resume_after_every_step_of_a_breaking_impact_is_byte_identical() {
+    let scene = scene("restart_impact.toml");
+    let survivors = survivor_steps(&scene);
+    assert!(
+        survivors.len() >= 3,
+        "the scene must have over-stretched bonds surviving some steps: {survivors:?}"
+    );
+    resume_at_every_step("restart_impact");
+}
+
+#[test]
+fn resume_after_every_step_with_a_surviving_over_stretched_bond_is_byte_identical() {
+    let scene = scene("star_survivor.toml");
+    assert_eq!(survivor_steps(&scene).first(), Some(&1));
+    resume_at_every_step("star_survivor");
+}

@@ -12,9 +12,10 @@ use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
-use crate::build::{seed_velocities, Shape};
+use crate::build::{seed_velocities, Shape, Sites};
 use crate::error::Error;
 use crate::integrate::Breaking;
+use crate::io::lammps_data::read_data;
 use crate::model::{BondPair, BreakRule, Material};
 use crate::neighbor::NeighborList;
 use crate::system::System;
@@ -132,7 +133,8 @@ impl Scene {
     /// As [`Scene::from_toml`], with the files the scene names resolved relative to `base`.
     pub fn from_toml_in(text: &str, origin: &str, base: &Path) -> Result<Scene, Error> {
         let mut scene: Scene = crate::io::input::parse_toml(text, origin)?;
-        crate::io::lammps_data::load_data_bodies(&mut scene, base)
+        scene
+            .resolve_files(base)
             .map_err(|e| Error::Input(format!("{origin}: {e}")))?;
         scene
             .apply_physical_speeds()
@@ -141,6 +143,23 @@ impl Scene {
             .validate()
             .map_err(|e| Error::Input(format!("{origin}: {e}")))?;
         Ok(scene)
+    }
+
+    /// Make the data file of every `lammps_data` body absolute, resolving a relative one
+    /// against `base`, so the scene can be re-read from anywhere (its TOML, written into a
+    /// run folder, is what a resumed run reads).
+    fn resolve_files(&mut self, base: &Path) -> Result<(), Error> {
+        for (k, body) in self.bodies.iter_mut().enumerate() {
+            if let Shape::LammpsData { file } = &mut body.shape {
+                *file = std::path::absolute(base.join(&*file)).map_err(|e| {
+                    Error::field(
+                        format!("body[{k}].shape.file"),
+                        format!("{}: cannot make the path absolute: {e}", file.display()),
+                    )
+                })?;
+            }
+        }
+        Ok(())
     }
 
     /// Replace each body's `velocity_km_s` by its `velocity` in σ/τ, using the velocity
@@ -171,8 +190,51 @@ impl Scene {
         let Some(spec) = self.units else {
             return Ok(None);
         };
-        let d = crate::analysis::Impact::of(self).ok().map(|i| i.diameter);
+        let d = match self.projectile() {
+            Some(k) => Some(self.diameter(k)?),
+            None => None,
+        };
         spec.resolve(&self.material, d).map(Some)
+    }
+
+    /// The projectile: the body with the largest bulk speed, when any body moves.
+    pub fn projectile(&self) -> Option<usize> {
+        let speed = |k: usize| Vector3::from(self.bodies[k].velocity).norm();
+        (0..self.bodies.len())
+            .max_by(|&a, &b| speed(a).total_cmp(&speed(b)))
+            .filter(|&k| speed(k) > 0.0)
+    }
+
+    /// Diameter D of body `k` (σ): `diameter·r_eq` for a sphere or cylinder; for other
+    /// shapes the edge of the cube of equal site count, `N^(1/3)·r_eq`.
+    pub fn diameter(&self, k: usize) -> Result<f64, Error> {
+        let a = self.material.r_eq();
+        Ok(match &self.bodies[k].shape {
+            Shape::Sphere { diameter } | Shape::Cylinder { diameter, .. } => diameter * a,
+            _ => self.particle_count(k)?.cbrt() * a,
+        })
+    }
+
+    /// Particle count of body `k`: its shape's estimate, or the atoms of its data file
+    /// (read now).
+    pub fn particle_count(&self, k: usize) -> Result<f64, Error> {
+        match self.bodies[k].shape.estimated_count() {
+            Some(n) => Ok(n),
+            None => Ok(self.sites(k)?.offsets.len() as f64),
+        }
+    }
+
+    /// The sites of body `k`, relative to its centre: its lattice or points, or the
+    /// particles of its data file (read now; an error names `body[k].shape.file`).
+    pub fn sites(&self, k: usize) -> Result<Sites, Error> {
+        let shape = &self.bodies[k].shape;
+        match shape {
+            Shape::LammpsData { file } => read_data(file, self.material.mass)
+                .map_err(|e| Error::field(format!("body[{k}].shape.file"), e)),
+            _ => Ok(shape
+                .sites(self.material.r_eq())
+                .expect("every shape but a data file has lattice sites")),
+        }
     }
 
     /// Read, parse and validate a scene file.
@@ -219,7 +281,17 @@ impl Scene {
 
     /// Check every field; the error names the first bad one and what is allowed.
     pub fn validate(&self) -> Result<(), Error> {
-        let m = &self.material;
+        self.validate_name()?;
+        self.validate_material()?;
+        self.validate_breaking()?;
+        self.validate_run()?;
+        self.validate_bodies()?;
+        self.units()?;
+        Ok(())
+    }
+
+    /// The name names the output folder.
+    fn validate_name(&self) -> Result<(), Error> {
         let n = self.name.trim();
         if n.is_empty() || n == "." || n == ".." || self.name.contains(['/', '\\', '\0']) {
             return Err(Error::field(
@@ -227,6 +299,11 @@ impl Scene {
                 "must be a non-empty name without slashes (it names the output folder)",
             ));
         }
+        Ok(())
+    }
+
+    fn validate_material(&self) -> Result<(), Error> {
+        let m = &self.material;
         positive("material.epsilon", m.epsilon)?;
         positive("material.sigma", m.sigma)?;
         if !(1e-3..=1e3).contains(&m.sigma) {
@@ -248,31 +325,39 @@ impl Scene {
                 format!("= {}: must be ≥ 0 (0 means no bonds)", m.kappa),
             ));
         }
-        if let Some(b) = &self.breaking {
-            finite("breaking.r_cut", b.r_cut)?;
-            if b.r_cut <= m.r_eq() {
-                return Err(Error::field(
-                    "breaking.r_cut",
-                    format!(
-                        "= {}: must be > r_eq = 2^(1/6)·σ = {} (bonds are born at r_eq)",
-                        b.r_cut,
-                        m.r_eq()
-                    ),
-                ));
-            }
+        Ok(())
+    }
+
+    fn validate_breaking(&self) -> Result<(), Error> {
+        let Some(b) = &self.breaking else {
+            return Ok(());
+        };
+        let r_eq = self.material.r_eq();
+        finite("breaking.r_cut", b.r_cut)?;
+        if b.r_cut <= r_eq {
+            return Err(Error::field(
+                "breaking.r_cut",
+                format!(
+                    "= {}: must be > r_eq = 2^(1/6)·σ = {r_eq} (bonds are born at r_eq)",
+                    b.r_cut
+                ),
+            ));
         }
-        let r = &self.run;
+        Ok(())
+    }
+
+    fn validate_run(&self) -> Result<(), Error> {
+        let (r, r_eq) = (&self.run, self.material.r_eq());
         positive("run.dt", r.dt)?;
         positive("run.skin", r.skin)?;
-        if r.skin > m.r_eq() {
+        if r.skin > r_eq {
             // Pairs listed per particle grow as (r_eq + skin)³: a wider skin costs memory
             // and time and saves no rebuilds that matter.
             return Err(Error::field(
                 "run.skin",
                 format!(
-                    "= {}: wider than r_eq = {} σ; use a skin of at most r_eq (0.3 is usual)",
-                    crate::io::float(r.skin),
-                    m.r_eq()
+                    "= {}: wider than r_eq = {r_eq} σ; use a skin of at most r_eq (0.3 is usual)",
+                    crate::io::float(r.skin)
                 ),
             ));
         }
@@ -316,6 +401,12 @@ impl Scene {
                 format!("= {}: must be ≤ 1e12", self.steps()),
             ));
         }
+        Ok(())
+    }
+
+    /// Each body's placement and shape (a data file is read here, so that its errors come
+    /// before any output), then their total size.
+    fn validate_bodies(&self) -> Result<(), Error> {
         if self.bodies.is_empty() {
             return Err(Error::field(
                 "body",
@@ -339,29 +430,9 @@ impl Scene {
                 ));
             }
             validate_shape(&format!("{at}.shape"), &b.shape)?;
-
-            estimate += b.shape.estimated_count();
+            estimate += self.particle_count(k)?;
         }
-        if estimate > u32::MAX as f64 / 2.0 {
-            return Err(Error::field(
-                "body",
-                format!("about {estimate:.3e} particles, more than the 2^31 the engine can index; make the bodies smaller"),
-            ));
-        }
-        let need = memory_estimate(estimate);
-        let have = available_memory();
-        if need > have {
-            return Err(Error::field(
-                "body",
-                format!(
-                    "about {estimate:.3e} particles need about {:.1} GB, more than the {:.1} GB available; make the bodies smaller",
-                    need / 1e9,
-                    have / 1e9
-                ),
-            ));
-        }
-        self.units()?;
-        Ok(())
+        fits_in_memory(estimate)
     }
 
     /// Build the initial state: lattice sites, bonds within each body, velocities. Fails
@@ -375,7 +446,7 @@ impl Scene {
         };
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.seed);
         for (k, body) in self.bodies.iter().enumerate() {
-            let sites = body.shape.sites(a);
+            let sites = self.sites(k)?;
             if sites.offsets.is_empty() {
                 return Err(Error::field(
                     format!("body[{k}].shape"),
@@ -413,6 +484,30 @@ impl Scene {
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scene always serialises")
     }
+}
+
+/// Refuse `estimate` particles when the engine cannot index them or the machine cannot
+/// hold them.
+fn fits_in_memory(estimate: f64) -> Result<(), Error> {
+    if estimate > u32::MAX as f64 / 2.0 {
+        return Err(Error::field(
+            "body",
+            format!("about {estimate:.3e} particles, more than the 2^31 the engine can index; make the bodies smaller"),
+        ));
+    }
+    let need = memory_estimate(estimate);
+    let have = available_memory();
+    if need > have {
+        return Err(Error::field(
+            "body",
+            format!(
+                "about {estimate:.3e} particles need about {:.1} GB, more than the {:.1} GB available; make the bodies smaller",
+                need / 1e9,
+                have / 1e9
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn finite(field: &str, v: f64) -> Result<(), Error> {
@@ -491,68 +586,77 @@ fn validate_shape(at: &str, shape: &Shape) -> Result<(), Error> {
             positions,
             velocities,
             bonds,
-        } => {
-            if positions.is_empty() {
-                return Err(Error::field(
-                    format!("{at}.positions"),
-                    "is empty; give at least one [x, y, z]",
-                ));
-            }
-            for (p, x) in positions.iter().enumerate() {
-                for (axis, v) in ["x", "y", "z"].iter().zip(x) {
-                    within_reach(
-                        &format!("{at}.positions[{p}].{axis}"),
-                        *v,
-                        "coordinates",
-                        "σ",
-                    )?;
-                }
-            }
-            if let Some(v) = velocities {
-                if v.len() != positions.len() {
-                    return Err(Error::field(
-                        format!("{at}.velocities"),
-                        format!(
-                            "has {} entries for {} positions; give one per position",
-                            v.len(),
-                            positions.len()
-                        ),
-                    ));
-                }
-                for (p, x) in v.iter().enumerate() {
-                    for (axis, c) in ["x", "y", "z"].iter().zip(x) {
-                        within_reach(
-                            &format!("{at}.velocities[{p}].{axis}"),
-                            *c,
-                            "velocities",
-                            "σ/τ",
-                        )?;
-                    }
-                }
-            }
-            let mut seen = std::collections::HashSet::new();
-            for (k, &[i, j]) in bonds.iter().enumerate() {
-                let n = positions.len() as u32;
-                if i >= n || j >= n || i == j {
-                    return Err(Error::field(
-                        format!("{at}.bonds[{k}]"),
-                        format!(
-                            "= [{i}, {j}]: must join two different particles, indices 0..{}",
-                            n - 1
-                        ),
-                    ));
-                }
-                if !seen.insert((i.min(j), i.max(j))) {
-                    return Err(Error::field(
-                        format!("{at}.bonds[{k}]"),
-                        format!("= [{i}, {j}]: repeats an earlier bond"),
-                    ));
-                }
-            }
-            Ok(())
-        }
+        } => validate_points(at, positions, velocities.as_deref(), bonds),
         Shape::LammpsData { .. } => Ok(()),
     }
+}
+
+/// Explicit particles: positions and velocities within reach, one velocity per position,
+/// each bond joining two different particles once.
+fn validate_points(
+    at: &str,
+    positions: &[[f64; 3]],
+    velocities: Option<&[[f64; 3]]>,
+    bonds: &[[u32; 2]],
+) -> Result<(), Error> {
+    if positions.is_empty() {
+        return Err(Error::field(
+            format!("{at}.positions"),
+            "is empty; give at least one [x, y, z]",
+        ));
+    }
+    for (p, x) in positions.iter().enumerate() {
+        for (axis, v) in ["x", "y", "z"].iter().zip(x) {
+            within_reach(
+                &format!("{at}.positions[{p}].{axis}"),
+                *v,
+                "coordinates",
+                "σ",
+            )?;
+        }
+    }
+    if let Some(v) = velocities {
+        if v.len() != positions.len() {
+            return Err(Error::field(
+                format!("{at}.velocities"),
+                format!(
+                    "has {} entries for {} positions; give one per position",
+                    v.len(),
+                    positions.len()
+                ),
+            ));
+        }
+        for (p, x) in v.iter().enumerate() {
+            for (axis, c) in ["x", "y", "z"].iter().zip(x) {
+                within_reach(
+                    &format!("{at}.velocities[{p}].{axis}"),
+                    *c,
+                    "velocities",
+                    "σ/τ",
+                )?;
+            }
+        }
+    }
+    let mut seen = std::collections::HashSet::new();
+    for (k, &[i, j]) in bonds.iter().enumerate() {
+        let n = positions.len() as u32;
+        if i >= n || j >= n || i == j {
+            return Err(Error::field(
+                format!("{at}.bonds[{k}]"),
+                format!(
+                    "= [{i}, {j}]: must join two different particles, indices 0..{}",
+                    n - 1
+                ),
+            ));
+        }
+        if !seen.insert((i.min(j), i.max(j))) {
+            return Err(Error::field(
+                format!("{at}.bonds[{k}]"),
+                format!("= [{i}, {j}]: repeats an earlier bond"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Refuse particles of different bodies closer than `r_eq` (they would start in contact,
@@ -633,5 +737,35 @@ mod tests {
             .iter()
             .all(|b| sys.body[b.i as usize] == sys.body[b.j as usize]));
         assert!(sys.bonds.windows(2).all(|w| w[0].i <= w[1].i));
+    }
+
+    #[test]
+    fn a_data_file_body_is_read_at_build_and_survives_the_toml_round_trip() {
+        let dir = std::env::temp_dir().join(format!("hvi-scene-data-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let data = "pair\n\n2 atoms\n1 atom types\n1 bonds\n1 bond types\n\n-5 5 xlo xhi\n-5 5 ylo yhi\n-5 5 zlo zhi\n\nMasses\n\n1 1\n\nAtoms # bond\n\n1 1 1 0 0 0\n2 1 1 1.2 0 0\n\nVelocities\n\n1 0 0 0\n2 0.5 0 0\n\nBonds\n\n1 1 2 1\n";
+        std::fs::write(dir.join("pair.data"), data).unwrap();
+        let text = "name = \"d\"\n[run]\ndt = 0.002\nsteps = 10\n[[body]]\nname = \"pair\"\nshape = { kind = \"lammps_data\", file = \"pair.data\" }\n";
+        let s = Scene::from_toml_in(text, "s.toml", &dir).unwrap();
+        let Shape::LammpsData { file } = &s.bodies[0].shape else {
+            panic!("not a data body")
+        };
+        assert!(file.is_absolute(), "{}", file.display());
+        // Read back from the working directory, as a resumed run reads it.
+        let again = Scene::from_toml(&s.to_toml(), "again").unwrap();
+        assert_eq!(again, s);
+        let sys = again.build().unwrap();
+        assert_eq!(sys.pos[1].x, 1.2);
+        assert_eq!(sys.vel[1].x, 0.5);
+        assert_eq!((sys.bonds[0].i, sys.bonds[0].j), (1, 0));
+        // The file is read when building: a file damaged since is refused, naming the field.
+        std::fs::write(dir.join("pair.data"), data.replace("1 1 2 1", "1 1 2 2")).unwrap();
+        let e = again.build().unwrap_err().to_string();
+        let want = format!(
+            "body[0].shape.file: {}:28: bond joins atom 2 to itself",
+            file.display()
+        );
+        assert_eq!(e, want);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -161,7 +161,6 @@ pub fn point_scene(base: &Scene, p: &Point, name: &str) -> Result<Scene, Error> 
     let imp = Impact::of(base)?;
     let mut s = base.clone();
     s.name = name.to_string();
-    let a0 = base.material.r_eq();
     if let Some(e) = p.epsilon {
         s.material.epsilon = e;
     }
@@ -174,7 +173,6 @@ pub fn point_scene(base: &Scene, p: &Point, name: &str) -> Result<Scene, Error> 
         })?;
         b.r_cut = r;
     }
-    let a = s.material.r_eq();
     let axis = nalgebra::Vector3::from(imp.axis);
     let base_d = match base.bodies[imp.projectile].shape {
         Shape::Sphere { diameter } | Shape::Cylinder { diameter, .. } => diameter,
@@ -224,23 +222,22 @@ pub fn point_scene(base: &Scene, p: &Point, name: &str) -> Result<Scene, Error> 
         _ => unreachable!("checked above"),
     };
     // Keep the base gap between the projectile's leading sites and the plate's front face.
-    let front_of = |sc: &Scene, k: usize, a: f64, lead: bool| -> f64 {
+    let front_of = |sc: &Scene, k: usize, lead: bool| -> Result<f64, Error> {
         let c = nalgebra::Vector3::from(sc.bodies[k].center);
-        let vals = sc.bodies[k]
-            .shape
-            .sites(a)
+        let vals = sc
+            .sites(k)?
             .offsets
             .iter()
             .map(|o| (c + nalgebra::Vector3::from(*o)).dot(&axis))
             .collect::<Vec<_>>();
-        if lead {
+        Ok(if lead {
             vals.iter().copied().fold(f64::NEG_INFINITY, f64::max)
         } else {
             vals.iter().copied().fold(f64::INFINITY, f64::min)
-        }
+        })
     };
-    let gap = front_of(base, imp.plate, a0, false) - front_of(base, imp.projectile, a0, true);
-    let shift = front_of(&s, imp.plate, a, false) - front_of(&s, imp.projectile, a, true) - gap;
+    let gap = front_of(base, imp.plate, false)? - front_of(base, imp.projectile, true)?;
+    let shift = front_of(&s, imp.plate, false)? - front_of(&s, imp.projectile, true)? - gap;
     let c = nalgebra::Vector3::from(s.bodies[imp.projectile].center) + shift * axis;
     s.bodies[imp.projectile].center = c.into();
     let v0 = match (p.v0, p.v0_km_s) {

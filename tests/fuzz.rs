@@ -137,7 +137,9 @@ const SHAPES: &[&str] = &[
 
 /// A scene that accepted input may hold: build it, and step it a little when small.
 fn exercise(scene: &Scene) {
-    let count: f64 = scene.bodies.iter().map(|b| b.shape.estimated_count()).sum();
+    let count: f64 = (0..scene.bodies.len())
+        .map(|k| scene.particle_count(k).unwrap_or(f64::INFINITY))
+        .sum();
     if count > 3000.0 {
         return;
     }

@@ -240,6 +240,6 @@ fn whipple_example_strikes_the_bumper_first() {
     assert_eq!(s.bodies[a.impact.plate].name, "bumper");
     assert!((a.t_over_d - 2.0 / 13.0).abs() < 1e-12);
     // The intact rear wall is not cloud: the cloud is far smaller than the wall.
-    let wall = s.bodies[1].shape.sites(s.material.r_eq()).offsets.len();
+    let wall = s.sites(1).unwrap().offsets.len();
     assert!(a.cloud.map_or(0, |c| c.particles) < wall / 2);
 }

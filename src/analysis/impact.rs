@@ -6,7 +6,8 @@
 //! - target plate: the body at rest that lies ahead of the projectile along the axis and
 //!   closest to it (the bumper, for a Whipple shield);
 //! - D: projectile diameter `diameter·r_eq` (σ) for a sphere or cylinder; for other
-//!   shapes the edge of the cube of equal site count, `N^(1/3)·r_eq`;
+//!   shapes the edge of the cube of equal site count, `N^(1/3)·r_eq`
+//!   ([`Scene::projectile`], [`Scene::diameter`]);
 //! - t: plate thickness `layers·r_eq` (σ) for a disc or slab, `nz·r_eq` for a block, so
 //!   `t/D = layers/diameter`.
 
@@ -46,15 +47,12 @@ impl Impact {
     /// The impact of `scene`; an input error when it has no moving body or no plate ahead.
     pub fn of(scene: &Scene) -> Result<Impact, Error> {
         let speed = |k: usize| Vector3::from(scene.bodies[k].velocity).norm();
-        let projectile = (0..scene.bodies.len())
-            .max_by(|&a, &b| speed(a).total_cmp(&speed(b)))
-            .filter(|&k| speed(k) > 0.0)
-            .ok_or_else(|| {
-                Error::field(
-                    "body",
-                    "no body moves: give the projectile a velocity to analyse an impact",
-                )
-            })?;
+        let projectile = scene.projectile().ok_or_else(|| {
+            Error::field(
+                "body",
+                "no body moves: give the projectile a velocity to analyse an impact",
+            )
+        })?;
         let p = &scene.bodies[projectile];
         let v0 = speed(projectile);
         let n = Vector3::from(p.velocity) / v0;
@@ -72,10 +70,7 @@ impl Impact {
                 )
             })?;
         let a = scene.material.r_eq();
-        let diameter = match &p.shape {
-            Shape::Sphere { diameter } | Shape::Cylinder { diameter, .. } => diameter * a,
-            other => other.estimated_count().cbrt() * a,
-        };
+        let diameter = scene.diameter(projectile)?;
         let target = &scene.bodies[plate];
         let thickness = match &target.shape {
             Shape::Disc { layers, .. } | Shape::Slab { layers, .. } => *layers as f64 * a,
@@ -91,9 +86,8 @@ impl Impact {
         }
         let normal = Vector3::new(0.0, 0.0, n.z.signum());
         let centre = Vector3::from(target.center);
-        let rear = target
-            .shape
-            .sites(a)
+        let rear = scene
+            .sites(plate)?
             .offsets
             .iter()
             .map(|o| (centre + Vector3::from(*o)).dot(&normal))

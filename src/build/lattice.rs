@@ -30,14 +30,11 @@ pub enum Shape {
     },
     /// Particles, velocities and bonds of a LAMMPS data file (`atom_style bond` with
     /// `Velocities` and `Bonds` sections, see [`crate::io::lammps_data::read_data`]), positions
-    /// relative to the body's centre. `file` is relative to the scene file; `loaded` is
-    /// filled when the scene is read.
+    /// relative to the body's centre. `file` is relative to the scene file, and made
+    /// absolute when the scene is read; the file is read when the scene is validated and
+    /// when it is built.
     #[serde(rename = "lammps_data")]
-    LammpsData {
-        file: std::path::PathBuf,
-        #[serde(skip)]
-        loaded: Option<Sites>,
-    },
+    LammpsData { file: std::path::PathBuf },
 }
 
 /// The particles of one body, relative to its centre, with its bonds (0-based local
@@ -51,10 +48,11 @@ pub struct Sites {
 
 impl Shape {
     /// Particle count from the shape's volume, without building it: for refusing sizes
-    /// that cannot fit in memory before allocating anything.
-    pub fn estimated_count(&self) -> f64 {
+    /// that cannot fit in memory before allocating anything. None for a data file, whose
+    /// count is known only by reading it.
+    pub fn estimated_count(&self) -> Option<f64> {
         use std::f64::consts::PI;
-        match self {
+        Some(match self {
             Shape::Block { nx, ny, nz } => *nx as f64 * *ny as f64 * *nz as f64,
             Shape::Slab { width, layers } => (*width as f64).powi(2) * *layers as f64,
             Shape::Disc { diameter, layers } => {
@@ -65,17 +63,16 @@ impl Shape {
                 PI / 4.0 * (diameter + 1.0).powi(2) * *length as f64
             }
             Shape::Points { positions, .. } => positions.len() as f64,
-            Shape::LammpsData { loaded, .. } => {
-                loaded.as_ref().map_or(0.0, |s| s.offsets.len() as f64)
-            }
-        }
+            Shape::LammpsData { .. } => return None,
+        })
     }
 
     /// The sites of this shape for lattice spacing `a` (σ). Lattice shapes are centred on
     /// the origin; sites are numbered x fastest, then y, then z, and each site owns its
-    /// bonds to its +x, +y and +z neighbours.
-    pub fn sites(&self, a: f64) -> Sites {
-        match self {
+    /// bonds to its +x, +y and +z neighbours. None for a data file: its sites are read
+    /// from the file ([`crate::scene::Scene::sites`]).
+    pub fn sites(&self, a: f64) -> Option<Sites> {
+        Some(match self {
             Shape::Block { nx, ny, nz } => grid(a, [*nx, *ny, *nz], |_, _, _| true),
             Shape::Slab { width, layers } => grid(a, [*width, *width, *layers], |_, _, _| true),
             Shape::Disc { diameter, layers } => {
@@ -102,8 +99,8 @@ impl Shape {
                 bonds: bonds.clone(),
                 velocities: velocities.clone(),
             },
-            Shape::LammpsData { loaded, .. } => loaded.clone().unwrap_or_default(),
-        }
+            Shape::LammpsData { .. } => return None,
+        })
     }
 }
 
@@ -169,7 +166,8 @@ mod tests {
             ny: 4,
             nz: 5,
         }
-        .sites(1.0);
+        .sites(1.0)
+        .unwrap();
         assert_eq!(s.offsets.len(), 60);
         // bonds along x: 2·4·5, y: 3·3·5, z: 3·4·4
         assert_eq!(s.bonds.len(), 40 + 45 + 48);
@@ -179,7 +177,7 @@ mod tests {
     #[test]
     fn sphere_is_symmetric_and_bonds_are_nearest_neighbours() {
         let a = 1.122462048309373;
-        let s = Shape::Sphere { diameter: 6.0 }.sites(a);
+        let s = Shape::Sphere { diameter: 6.0 }.sites(a).unwrap();
         let c: [f64; 3] = s.offsets.iter().fold([0.0; 3], |acc, p| {
             [acc[0] + p[0], acc[1] + p[1], acc[2] + p[2]]
         });
@@ -196,7 +194,7 @@ mod tests {
             deg[j as usize] += 1;
         }
         assert_eq!(*deg.iter().max().unwrap(), 6);
-        let est = Shape::Sphere { diameter: 6.0 }.estimated_count();
+        let est = Shape::Sphere { diameter: 6.0 }.estimated_count().unwrap();
         assert!((s.offsets.len() as f64 - est).abs() / est < 0.4);
     }
 }

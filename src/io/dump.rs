@@ -67,128 +67,194 @@ pub struct Frame {
 /// `y`, `z`, `vx`, `vy`, `vz` (in any order; `type` and other columns optional). Errors
 /// give the line number and what was expected.
 pub fn read_frames(r: impl BufRead, origin: &str) -> Result<Vec<Frame>, String> {
-    let mut lines = r.lines().enumerate().map(|(k, l)| (k + 1, l));
-    let mut next = |what: &str| -> Result<(usize, String), String> {
-        match lines.next() {
+    let mut d = Dump {
+        lines: r.lines().enumerate().map(|(k, l)| (k + 1, l)),
+        origin,
+    };
+    let mut frames = Vec::new();
+    while let Some(step) = d.timestep(frames.is_empty())? {
+        let n = d.atom_count()?;
+        d.box_bounds()?;
+        let cols = d.columns()?;
+        frames.push(d.atoms(step, n, &cols)?);
+    }
+    Ok(frames)
+}
+
+/// A dump being read: numbered lines and the name for messages.
+struct Dump<'a, I> {
+    lines: I,
+    origin: &'a str,
+}
+
+/// Where the needed columns are in an atom row.
+struct Columns {
+    /// Columns the header names.
+    count: usize,
+    /// Positions of id, x, y, z, vx, vy, vz.
+    idx: [usize; 7],
+    /// Position of type, when present.
+    ty: Option<usize>,
+}
+
+/// One atom row: id, type, position, velocity.
+type Atom = (u64, u32, [f64; 3], [f64; 3]);
+
+impl<I: Iterator<Item = (usize, std::io::Result<String>)>> Dump<'_, I> {
+    /// The next line and its number; `what` says what was expected if the dump ends.
+    fn next(&mut self, what: &str) -> Result<(usize, String), String> {
+        let origin = self.origin;
+        match self.lines.next() {
             Some((k, Ok(l))) => Ok((k, l)),
             Some((k, Err(e))) => Err(format!("{origin}:{k}: {e}")),
             None => Err(format!("{origin}: ends early, expected {what}")),
         }
-    };
-    let mut frames = Vec::new();
-    loop {
-        let (k, head) = match next("ITEM: TIMESTEP") {
-            Ok(x) => x,
-            Err(_) if !frames.is_empty() => break,
-            Err(e) => return Err(e),
+    }
+
+    /// The next line, which must be `item` (or, with `prefix`, start with it).
+    fn item(&mut self, item: &str, prefix: bool) -> Result<(usize, String), String> {
+        let (k, s) = self.next(item)?;
+        let ok = if prefix {
+            s.starts_with(item)
+        } else {
+            s.trim() == item
         };
-        if head.trim().is_empty() {
-            continue;
+        if ok {
+            Ok((k, s))
+        } else {
+            Err(format!(
+                "{}:{k}: expected '{item}', found '{}'",
+                self.origin,
+                clip(&s)
+            ))
         }
-        if head.trim() != "ITEM: TIMESTEP" {
-            return Err(format!(
-                "{origin}:{k}: expected 'ITEM: TIMESTEP', found '{}'",
-                clip(&head)
-            ));
-        }
-        let (k, s) = next("a timestep")?;
-        let step: u64 = s.trim().parse().map_err(|_| {
+    }
+
+    /// The next line as a whole number, named `what` in messages.
+    fn whole<T: std::str::FromStr>(&mut self, what: &str, named: &str) -> Result<T, String> {
+        let (k, s) = self.next(what)?;
+        s.trim().parse().map_err(|_| {
             format!(
-                "{origin}:{k}: timestep '{}' is not a whole number",
+                "{}:{k}: {named} '{}' is not a whole number",
+                self.origin,
                 clip(&s)
             )
-        })?;
-        let (k, s) = next("ITEM: NUMBER OF ATOMS")?;
-        if s.trim() != "ITEM: NUMBER OF ATOMS" {
-            return Err(format!(
-                "{origin}:{k}: expected 'ITEM: NUMBER OF ATOMS', found '{}'",
-                clip(&s)
-            ));
+        })
+    }
+
+    /// The step of the next frame (blank lines before it skipped), or None at the end of
+    /// the dump after at least one frame (`first` is false).
+    fn timestep(&mut self, first: bool) -> Result<Option<u64>, String> {
+        loop {
+            let (k, head) = match self.next("ITEM: TIMESTEP") {
+                Ok(x) => x,
+                Err(_) if !first => return Ok(None),
+                Err(e) => return Err(e),
+            };
+            if head.trim().is_empty() {
+                continue;
+            }
+            if head.trim() != "ITEM: TIMESTEP" {
+                return Err(format!(
+                    "{}:{k}: expected 'ITEM: TIMESTEP', found '{}'",
+                    self.origin,
+                    clip(&head)
+                ));
+            }
+            return self.whole("a timestep", "timestep").map(Some);
         }
-        let (k, s) = next("an atom count")?;
-        let n: usize = s.trim().parse().map_err(|_| {
-            format!(
-                "{origin}:{k}: atom count '{}' is not a whole number",
-                clip(&s)
-            )
-        })?;
-        let (k, s) = next("ITEM: BOX BOUNDS")?;
-        if !s.starts_with("ITEM: BOX BOUNDS") {
-            return Err(format!(
-                "{origin}:{k}: expected 'ITEM: BOX BOUNDS', found '{}'",
-                clip(&s)
-            ));
-        }
+    }
+
+    fn atom_count(&mut self) -> Result<usize, String> {
+        self.item("ITEM: NUMBER OF ATOMS", false)?;
+        self.whole("an atom count", "atom count")
+    }
+
+    fn box_bounds(&mut self) -> Result<(), String> {
+        self.item("ITEM: BOX BOUNDS", true)?;
         for _ in 0..3 {
-            next("a box bounds line")?;
+            self.next("a box bounds line")?;
         }
-        let (k, s) = next("ITEM: ATOMS")?;
+        Ok(())
+    }
+
+    /// The `ITEM: ATOMS` line: where each needed column is.
+    fn columns(&mut self) -> Result<Columns, String> {
+        let origin = self.origin;
+        let (k, s) = self.next("ITEM: ATOMS")?;
         let cols: Vec<&str> = s
             .strip_prefix("ITEM: ATOMS")
             .ok_or_else(|| format!("{origin}:{k}: expected 'ITEM: ATOMS ...'"))?
             .split_whitespace()
             .collect();
         let col = |name: &str| cols.iter().position(|c| *c == name);
-        let need = ["id", "x", "y", "z", "vx", "vy", "vz"];
-        let idx: Vec<usize> = need
-            .iter()
-            .map(|c| {
-                col(c).ok_or_else(|| {
-                    format!("{origin}:{k}: the ATOMS columns lack '{c}' (need id x y z vx vy vz)")
-                })
-            })
-            .collect::<Result<_, _>>()?;
-        let tcol = col("type");
-        let mut rows: Vec<(u64, u32, [f64; 3], [f64; 3])> = Vec::with_capacity(n.min(1 << 16));
-        for _ in 0..n {
-            let (k, s) = next("an atom row")?;
-            let f: Vec<&str> = s.split_whitespace().collect();
-            if f.len() < cols.len() {
-                return Err(format!(
-                    "{origin}:{k}: atom row has {} columns, the header names {}",
-                    f.len(),
-                    cols.len()
-                ));
-            }
-            let num = |c: usize| -> Result<f64, String> {
-                f[c].parse::<f64>()
-                    .map_err(|_| format!("{origin}:{k}: '{}' is not a number", clip(f[c])))
-            };
-            let id: u64 = f[idx[0]].parse().map_err(|_| {
-                format!(
-                    "{origin}:{k}: id '{}' is not a whole number",
-                    clip(f[idx[0]])
-                )
+        let mut idx = [0; 7];
+        for (i, c) in ["id", "x", "y", "z", "vx", "vy", "vz"].iter().enumerate() {
+            idx[i] = col(c).ok_or_else(|| {
+                format!("{origin}:{k}: the ATOMS columns lack '{c}' (need id x y z vx vy vz)")
             })?;
-            let ty: u32 = match tcol {
-                Some(c) => f[c].parse().map_err(|_| {
-                    format!("{origin}:{k}: type '{}' is not a whole number", clip(f[c]))
-                })?,
-                None => 1,
-            };
-            rows.push((
-                id,
-                ty,
-                [num(idx[1])?, num(idx[2])?, num(idx[3])?],
-                [num(idx[4])?, num(idx[5])?, num(idx[6])?],
-            ));
+        }
+        Ok(Columns {
+            count: cols.len(),
+            idx,
+            ty: col("type"),
+        })
+    }
+
+    /// The `n` atom rows of the frame at `step`, sorted by id; an id twice is refused.
+    fn atoms(&mut self, step: u64, n: usize, cols: &Columns) -> Result<Frame, String> {
+        let mut rows: Vec<Atom> = Vec::with_capacity(n.min(1 << 16));
+        for _ in 0..n {
+            let (k, s) = self.next("an atom row")?;
+            rows.push(atom_row(&format!("{}:{k}", self.origin), &s, cols)?);
         }
         rows.sort_by_key(|r| r.0);
         if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
             return Err(format!(
-                "{origin}: frame at step {step} lists atom id {} twice",
-                w[0].0
+                "{}: frame at step {step} lists atom id {} twice",
+                self.origin, w[0].0
             ));
         }
-        frames.push(Frame {
+        Ok(Frame {
             step,
             ids: rows.iter().map(|r| r.0).collect(),
             types: rows.iter().map(|r| r.1).collect(),
             pos: rows.iter().map(|r| r.2).collect(),
             vel: rows.iter().map(|r| r.3).collect(),
-        });
+        })
     }
-    Ok(frames)
+}
+
+/// One atom row `s`; `at` is its `FILE:LINE`.
+fn atom_row(at: &str, s: &str, cols: &Columns) -> Result<Atom, String> {
+    let f: Vec<&str> = s.split_whitespace().collect();
+    if f.len() < cols.count {
+        return Err(format!(
+            "{at}: atom row has {} columns, the header names {}",
+            f.len(),
+            cols.count
+        ));
+    }
+    let num = |c: usize| -> Result<f64, String> {
+        f[c].parse::<f64>()
+            .map_err(|_| format!("{at}: '{}' is not a number", clip(f[c])))
+    };
+    let idx = &cols.idx;
+    let id: u64 = f[idx[0]]
+        .parse()
+        .map_err(|_| format!("{at}: id '{}' is not a whole number", clip(f[idx[0]])))?;
+    let ty: u32 = match cols.ty {
+        Some(c) => f[c]
+            .parse()
+            .map_err(|_| format!("{at}: type '{}' is not a whole number", clip(f[c])))?,
+        None => 1,
+    };
+    Ok((
+        id,
+        ty,
+        [num(idx[1])?, num(idx[2])?, num(idx[3])?],
+        [num(idx[4])?, num(idx[5])?, num(idx[6])?],
+    ))
 }
 
 fn clip(s: &str) -> String {

@@ -461,3 +461,89 @@ fn impact_two_ranks_stay_within_the_serial_envelope() {
     }
     assert_eq!(r.envelope.bonds.len(), r.serial.bonds.len());
 }
+
+/// A `points` scene from its `[material]`/`[breaking]` lines, run length and the body's
+/// positions, velocities and bonds.
+fn points_scene(
+    material: &str,
+    steps: u64,
+    pos: &[[f64; 3]],
+    vel: &[[f64; 3]],
+    bonds: &str,
+) -> Scene {
+    let list = |v: &[[f64; 3]]| {
+        let rows: Vec<String> = v
+            .iter()
+            .map(|p| format!("[{:?}, {:?}, {:?}]", p[0], p[1], p[2]))
+            .collect();
+        format!("[{}]", rows.join(", "))
+    };
+    let text = format!(
+        "name = \"p\"\n{material}\n[run]\ndt = 0.001\nsteps = {steps}\nthermo_every = 1\ndump_every = 1\n[[body]]\nname = \"p\"\nshape = {{ kind = \"points\", positions = {}, velocities = {}{bonds} }}\n",
+        list(pos),
+        list(vel)
+    );
+    Scene::from_toml(&text, "points scene").unwrap()
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("lammps-check")
+        .join(name)
+}
+
+/// Random ε, σ in [0.5, 2]: four particles, 0–1 and 2–3 in contact (r = 0.85–0.99 r_eq),
+/// 1–2 a bond stretched to 1.05–1.3 r_eq (beyond the contact cutoff). No particle has
+/// more than two force terms, so no summation order can differ: the step-0 forces of
+/// hvi-dem and LAMMPS agree bit for bit, which needs `lj1..lj4` built as `lj/cut` does.
+#[test]
+fn forces_match_bits_for_random_epsilon_and_sigma() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(20260722);
+    let mut mismatched = Vec::new();
+    for draw in 0..8 {
+        let (eps, sig) = (rng.random_range(0.5..2.0), rng.random_range(0.5..2.0));
+        let r_eq = 2f64.powf(1.0 / 6.0) * sig;
+        let mut pos = vec![[0.0; 3]];
+        for (k, (lo, hi)) in [(0.85, 0.99), (1.05, 1.3), (0.85, 0.99)].iter().enumerate() {
+            let d = rng.random_range(*lo..*hi) * r_eq;
+            let (a, b) = (rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2));
+            let n = (1.0f64 + a * a + b * b).sqrt();
+            let p = pos[k];
+            pos.push([p[0] + d / n, p[1] + d * a / n, p[2] + d * b / n]);
+        }
+        let scene = points_scene(
+            &format!("[material]\nkappa = 100.0\nepsilon = {eps:?}\nsigma = {sig:?}"),
+            1,
+            &pos,
+            &[[0.0; 3]; 4],
+            ", bonds = [[2, 1]]",
+        );
+        let sys = scene.build().unwrap();
+        let lmp = common::run_lammps(
+            &scene,
+            &sys,
+            &scratch(&format!("forces-{draw}")),
+            common::Mode::Serial,
+        );
+        let mine = common::run_hvi(&scene).forces0;
+        let bits = |f: &[[f64; 3]]| f.iter().map(|v| v.map(f64::to_bits)).collect::<Vec<_>>();
+        assert!(mine.iter().all(|f| f.iter().all(|&c| c != 0.0)));
+        let same = bits(&mine) == bits(&lmp.forces0);
+        eprintln!(
+            "draw {draw}: epsilon {eps:?} sigma {sig:?}: forces {}",
+            if same { "bit-identical" } else { "differ" }
+        );
+        if !same {
+            mismatched.push(format!(
+                "epsilon {eps:?}, sigma {sig:?}: hvi-dem {mine:?}, LAMMPS {:?}",
+                lmp.forces0
+            ));
+        }
+    }
+    assert!(
+        mismatched.is_empty(),
+        "step-0 forces differ:\n{}",
+        mismatched.join("\n")
+    );
+}

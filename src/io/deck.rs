@@ -85,6 +85,10 @@ fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
     line("atom_style bond".into());
     line("boundary m m m".into());
     line("atom_modify map array sort 0 0.0".into());
+    // The LAMMPS default, pinned: with `newton_bond off` every bond is stored on both
+    // atoms and listed under the lower atom index, which reorders the bond list and so
+    // how `fix bond/break` resolves exact ties between bond lengths.
+    line("newton on".into());
     if bonded {
         // Ghost atoms out to two bond lengths plus the skin, so that the 1-2 and 1-3
         // partners of every bond are known on every MPI rank. A bond is at most r_cut
@@ -97,7 +101,19 @@ fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
             float(2.0 * longest + r.skin)
         ));
     }
-    line("read_data data.lammps".into());
+    if bonded {
+        // `fix bond/break` rewrites an atom's 1-2, 1-3 and 1-4 lists after a break
+        // (`rebuild_special_one`) into arrays sized at the last full build, without a
+        // bound check. Sized with `special_bonds lj/coul 1 1 1` in force only 1-2 lists are
+        // kept, and the rewrite overruns the heap, so the deck reserves room for every
+        // 1-2, 1-3 and 1-4 partner whatever the order of `special_bonds` and `read_data`.
+        line(format!(
+            "read_data data.lammps extra/special/per/atom {}",
+            special_partners(sys)
+        ));
+    } else {
+        line("read_data data.lammps".into());
+    }
     line(format!("pair_style lj/cut {}", float(cut)));
     line(format!(
         "pair_coeff * * {} {}",
@@ -127,6 +143,9 @@ fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
         thermo.push_str(" f_BRK[1] f_BRK[2]");
     }
     line(format!("thermo_style custom {thermo}"));
+    // Thermo `ke` is ½ dof·T of the temperature compute, whose 3N − 3 degrees of
+    // freedom make it (3N − 3)/3N of Σ½mv² (0 for one particle); with all 3N it is Σ½mv².
+    line("compute_modify thermo_temp extra/dof 0".into());
     line("thermo_modify norm no format float %.17g".into());
     line(format!("thermo {}", r.thermo_every));
     if r.dump_every > 0 {
@@ -139,6 +158,55 @@ fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
     }
     line(format!("run {}", scene.steps()));
     s
+}
+
+/// The most 1-2, 1-3 and 1-4 partners of any atom: distinct atoms within three bonds.
+/// An interior site of the simple cubic lattice with nearest-neighbour bonds has 62 —
+/// the sites at lattice (Manhattan) distance 1, 2 and 3: 6 + 18 + 38 (6 of the form
+/// (±3,0,0), 24 (±2,±1,0), 8 (±1,±1,±1)). Breaking only removes bonds, so no rebuild
+/// after a break lists more than this.
+fn special_partners(sys: &System) -> usize {
+    let n = sys.len();
+    let mut start = vec![0usize; n + 1];
+    for b in &sys.bonds {
+        start[b.i as usize + 1] += 1;
+        start[b.j as usize + 1] += 1;
+    }
+    for k in 0..n {
+        start[k + 1] += start[k];
+    }
+    let mut fill = start.clone();
+    let mut adj = vec![0u32; start[n]];
+    for b in &sys.bonds {
+        for (a, c) in [(b.i, b.j), (b.j, b.i)] {
+            adj[fill[a as usize]] = c;
+            fill[a as usize] += 1;
+        }
+    }
+    let mut seen = vec![u32::MAX; n];
+    let (mut ball, mut next) = (Vec::new(), Vec::new());
+    let mut most = 0;
+    for i in 0..n {
+        seen[i] = i as u32;
+        ball.clear();
+        ball.push(i as u32);
+        let mut shell = 0..1;
+        for _ in 0..3 {
+            next.clear();
+            for &a in &ball[shell.clone()] {
+                for &c in &adj[start[a as usize]..start[a as usize + 1]] {
+                    if seen[c as usize] != i as u32 {
+                        seen[c as usize] = i as u32;
+                        next.push(c);
+                    }
+                }
+            }
+            shell = ball.len()..ball.len() + next.len();
+            ball.extend_from_slice(&next);
+        }
+        most = most.max(ball.len() - 1);
+    }
+    most
 }
 
 fn data_file(scene: &Scene, sys: &System) -> String {
@@ -227,6 +295,12 @@ mod tests {
             let has = |t: &str| d.input.contains(t);
             assert_eq!(has("bond_style lepton"), bonded, "{}", d.input);
             assert_eq!(has("special_bonds"), bonded);
+            assert_eq!(
+                has("read_data data.lammps extra/special/per/atom 1\n"),
+                bonded
+            );
+            assert!(has("\nnewton on\nread_data") || has("\nnewton on\ncomm_modify"));
+            assert!(has("\ncompute_modify thermo_temp extra/dof 0\n"));
             assert!(!has("\nBonds\n"));
             assert_eq!(d.data.contains("\nBonds\n"), bonded);
             assert_eq!(has("bond/break 1 1 1.5"), breaking);
@@ -236,6 +310,19 @@ mod tests {
                 "dump D all custom 2 dump.lammpstrj id type x y z vx vy vz\n"
             ));
         }
+    }
+
+    #[test]
+    fn special_partners_count_three_bonds_out() {
+        let block = |n: u32| {
+            let text = format!("name = \"b\"\n[run]\ndt = 0.001\nsteps = 1\n[[body]]\nname = \"b\"\nshape = {{ kind = \"block\", nx = {n}, ny = {n}, nz = {n} }}\n");
+            special_partners(&Scene::from_toml(&text, "b").unwrap().build().unwrap())
+        };
+        // 7³: the centre site has its whole 62-site ball; 2³: the other 7 sites
+        assert_eq!(block(7), 62);
+        assert_eq!(block(2), 7);
+        let s = scene(100.0, ", bonds = [[1, 0]]", "");
+        assert_eq!(special_partners(&s.build().unwrap()), 1);
     }
 
     #[test]

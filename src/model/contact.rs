@@ -41,16 +41,19 @@ impl Contact {
     /// Contact of strength `epsilon` (ε) and diameter `sigma` (σ), cut at 2^(1/6) σ.
     pub fn new(epsilon: f64, sigma: f64) -> Self {
         let cut = 2f64.powf(1.0 / 6.0) * sigma;
-        let s6 = sigma.powi(6);
-        let s12 = s6 * s6;
+        // LAMMPS's `PairLJCut::init_one` (src/pair_lj_cut.cpp), expression for expression:
+        // `pow` (libm, as `powf` is) rather than repeated products, which round
+        // differently for σ ≠ 1, and products taken left to right.
         let (lj1, lj2, lj3, lj4) = (
-            48.0 * epsilon * s12,
-            24.0 * epsilon * s6,
-            4.0 * epsilon * s12,
-            4.0 * epsilon * s6,
+            48.0 * epsilon * sigma.powf(12.0),
+            24.0 * epsilon * sigma.powf(6.0),
+            4.0 * epsilon * sigma.powf(12.0),
+            4.0 * epsilon * sigma.powf(6.0),
         );
-        let ratio6 = (sigma / cut).powi(6);
-        let offset = 4.0 * epsilon * (ratio6 * ratio6 - ratio6);
+        // The deck passes `cut` to `pair_style lj/cut` as text that reads back to this
+        // very double, so LAMMPS's `ratio = sigma / cut` is this one.
+        let ratio = sigma / cut;
+        let offset = 4.0 * epsilon * (ratio.powf(12.0) - ratio.powf(6.0));
         Contact {
             lj1,
             lj2,

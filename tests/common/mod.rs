@@ -200,9 +200,21 @@ pub fn envelope_mode(name: &str) -> Mode {
 
 /// Run the deck of `scene` (with force columns and a bond dump) in `dir`.
 pub fn run_lammps(scene: &Scene, sys: &System, dir: &Path, mode: Mode) -> LammpsRun {
+    run_lammps_edited(scene, sys, dir, mode, |_| {})
+}
+
+/// [`run_lammps`] with `edit` applied to the deck first (to run a variant of it).
+pub fn run_lammps_edited(
+    scene: &Scene,
+    sys: &System,
+    dir: &Path,
+    mode: Mode,
+    edit: impl Fn(&mut hvi_dem::io::deck::Deck),
+) -> LammpsRun {
     let l = lammps();
     let mut d =
         deck(scene, sys, DeckOptions { forces: true }).expect("the canonical scenes have decks");
+    edit(&mut d);
     // The bond list at every dump step, for the broken-bond comparison.
     let bonded = d.input.contains("bond_style");
     if bonded {

@@ -547,3 +547,170 @@ fn forces_match_bits_for_random_epsilon_and_sigma() {
         mismatched.join("\n")
     );
 }
+
+/// Thermo `ke`, `evdwl` and `ebond` against hvi-dem's `kinetic`, `contact` and `bond` at
+/// every step, for one particle (which LAMMPS's default 3N − 3 degrees of freedom print
+/// as `ke` 0) and for a bonded pair of random ε, σ pressed into contact and then
+/// stretched. `evdwl` of a single pair is the same expression on the same doubles: equal
+/// bits. `ke` goes through the temperature compute (Σmv² · 1/dof · ½ · dof), `ebond`
+/// through lepton's expression: both within a few roundings,
+/// `ke`: 2 (3N + 4) u · ke (3N − 1 additions and 3 products in each code), `ebond`: 4 u · ebond.
+#[test]
+fn thermo_energies_match_for_one_and_two_particles() {
+    let one = points_scene(
+        "[material]\nkappa = 100.0",
+        20,
+        &[[0.0, 0.0, 0.0]],
+        &[[0.3, -1.2, 0.7]],
+        "",
+    );
+    let (eps, sig) = (1.37, 0.83);
+    let r_eq = 2f64.powf(1.0 / 6.0) * sig;
+    let two = points_scene(
+        &format!("[material]\nkappa = 100.0\nepsilon = {eps:?}\nsigma = {sig:?}"),
+        300,
+        &[[0.0, 0.0, 0.0], [0.9 * r_eq, 0.05, -0.02]],
+        &[[-1.0, 0.1, 0.0], [1.0, -0.1, 0.05]],
+        ", bonds = [[1, 0]]",
+    );
+    for (name, scene) in [("thermo-1", one), ("thermo-2", two)] {
+        let sys = scene.build().unwrap();
+        let n = sys.len() as f64;
+        let bonded = !sys.bonds.is_empty();
+        let lmp = common::run_lammps(&scene, &sys, &scratch(name), common::Mode::Serial);
+        let hvi = common::run_hvi(&scene);
+        assert_eq!(lmp.thermo.len(), hvi.thermo.len(), "{name}: thermo rows");
+        let (mut ke_worst, mut bond_worst) = (0.0f64, 0.0f64);
+        let (mut contact_rows, mut bond_rows) = (0, 0);
+        for (h, l) in hvi.thermo.iter().zip(&lmp.thermo) {
+            let step = h.step;
+            assert_eq!(step as f64, l["Step"]);
+            assert!(h.kinetic > 0.0);
+            let dke = (h.kinetic - l["KinEng"]).abs();
+            assert!(
+                dke <= 2.0 * (3.0 * n + 4.0) * U * h.kinetic,
+                "{name} step {step}: ke {} (LAMMPS) vs kinetic {}",
+                l["KinEng"],
+                h.kinetic
+            );
+            ke_worst = ke_worst.max(dke / h.kinetic);
+            assert_eq!(
+                l["E_vdwl"].to_bits(),
+                h.contact.to_bits(),
+                "{name} step {step}: evdwl {} vs contact {}",
+                l["E_vdwl"],
+                h.contact
+            );
+            contact_rows += usize::from(h.contact > 0.0);
+            if bonded {
+                let db = (h.bond - l["E_bond"]).abs();
+                assert!(
+                    db <= 4.0 * U * h.bond,
+                    "{name} step {step}: ebond {} vs bond {}",
+                    l["E_bond"],
+                    h.bond
+                );
+                if h.bond > 0.0 {
+                    bond_rows += 1;
+                    bond_worst = bond_worst.max(db / h.bond);
+                }
+            }
+        }
+        eprintln!(
+            "{name}: {} rows, max relative |Δke| {ke_worst:.2e}, |Δebond| {bond_worst:.2e}; rows with contact {contact_rows}, with a stretched bond {bond_rows}",
+            hvi.thermo.len()
+        );
+        if bonded {
+            assert!(
+                contact_rows > 0 && bond_rows > 0,
+                "{name} tests no contact or no bond"
+            );
+        }
+    }
+}
+
+/// Two bonds of a symmetric chain at rest in its centre pass r_cut on the same step with
+/// equal lengths; the bonds name the middle atom first, `[[1, 2], [1, 0]]`, so the bond
+/// list with `newton_bond on` (by first-named atom: 1-2, then 1-0) and with it off (by
+/// lower index: 0-1, then 1-2) order the tie differently. The deck (`newton on`) follows
+/// hvi-dem bit for bit through both breaks; the same deck with `newton on off` breaks the
+/// other bond first, which shows the scene decides the setting.
+#[test]
+fn a_tie_between_bonds_named_higher_first_follows_lammps() {
+    let a = 1.122462048309373;
+    let scene = points_scene(
+        "[material]\nkappa = 100.0\n[breaking]\nr_cut = 1.5\nrule = \"lammps\"",
+        200,
+        &[[-a, 0.0, 0.0], [0.0, 0.0, 0.0], [a, 0.0, 0.0]],
+        &[[-4.0, 0.0, 0.0], [0.0, 0.0, 0.0], [4.0, 0.0, 0.0]],
+        ", bonds = [[1, 2], [1, 0]]",
+    );
+    let sys = scene.build().unwrap();
+    let hvi = common::run_hvi(&scene);
+    let lmp = common::run_lammps(&scene, &sys, &scratch("tie"), common::Mode::Serial);
+    let err = compare(&hvi.run, &lmp.run).unwrap();
+    assert_eq!(err.len(), 201);
+    for p in &err {
+        assert!(
+            p.dx == 0.0 && p.dv == 0.0,
+            "step {}: |Δx| {:e}, |Δv| {:e}",
+            p.step,
+            p.dx,
+            p.dv
+        );
+    }
+    let breaks = |l: &common::LammpsRun| -> Vec<(u64, usize)> {
+        l.thermo
+            .iter()
+            .filter(|row| row["f_BRK[1]"] > 0.0)
+            .map(|row| (row["Step"] as u64, row["f_BRK[1]"] as usize))
+            .collect()
+    };
+    let (n, _) = hvi.breaks[0];
+    assert_eq!(hvi.breaks, vec![(n, 1), (n + 1, 1)]);
+    assert_eq!(breaks(&lmp), hvi.breaks);
+    assert_eq!(lmp.bonds, hvi.bonds);
+    let after = |b: &[(u64, BTreeSet<(u64, u64)>)]| b.iter().find(|x| x.0 == n).unwrap().1.clone();
+    // 1-2 (ids 2-3) is first in the bond list and goes first; 0-1 (ids 1-2) remains
+    assert_eq!(after(&hvi.bonds), BTreeSet::from([(1, 2)]));
+    let off = common::run_lammps_edited(
+        &scene,
+        &sys,
+        &scratch("tie-newton-bond-off"),
+        common::Mode::Serial,
+        |d| {
+            assert!(d.input.contains("\nnewton on\n"));
+            d.input = d.input.replace("\nnewton on\n", "\nnewton on off\n");
+        },
+    );
+    assert_eq!(breaks(&off), hvi.breaks);
+    assert_eq!(after(&off.bonds), BTreeSet::from([(2, 3)]));
+}
+
+/// The special-list reservation: the impact deck with `special_bonds` moved before
+/// `read_data` (so the lists are sized for 1-2 partners only) runs through its 751 breaks
+/// and gives the very dumps and bonds of the deck as written. Without the reservation
+/// that variant aborts with heap corruption after the first breaks.
+#[test]
+fn special_bonds_before_read_data_runs_with_the_reservation() {
+    let r = runs("impact");
+    let moved = common::run_lammps_edited(
+        &r.scene,
+        &r.sys,
+        &scratch("impact-special-first"),
+        common::Mode::Serial,
+        |d| {
+            let line = "special_bonds lj/coul 1.0 1.0 1.0\n";
+            assert!(d.input.contains(line) && d.input.contains("extra/special/per/atom 62"));
+            d.input = d
+                .input
+                .replace(line, "")
+                .replace("read_data ", &format!("{line}read_data "));
+        },
+    );
+    let err = compare(&moved.run, &r.serial.run).unwrap();
+    assert_eq!(err.len(), r.serial.run.frames.len());
+    assert!(err.iter().all(|p| p.dx == 0.0 && p.dv == 0.0));
+    assert_eq!(moved.bonds, r.serial.bonds);
+    assert!(r.serial.bonds[0].1.len() - r.serial.bonds.last().unwrap().1.len() > 100);
+}

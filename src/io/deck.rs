@@ -104,13 +104,16 @@ fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
     if bonded {
         // `fix bond/break` rewrites an atom's 1-2, 1-3 and 1-4 lists after a break
         // (`rebuild_special_one`) into arrays sized at the last full build, without a
-        // bound check. Sized with `special_bonds lj/coul 1 1 1` in force only 1-2 lists are
-        // kept, and the rewrite overruns the heap, so the deck reserves room for every
-        // 1-2, 1-3 and 1-4 partner whatever the order of `special_bonds` and `read_data`.
+        // bound check. Sized while `special_bonds lj/coul 1 1 1` is in force (it keeps
+        // 1-2 partners only) they overflow and the heap is corrupted after the first
+        // break. Reserving room for every 1-2, 1-3 and 1-4 partner makes the deck safe
+        // whichever of `special_bonds` and `read_data` comes first.
+        let n = special_partners(sys);
         line(format!(
-            "read_data data.lammps extra/special/per/atom {}",
-            special_partners(sys)
+            "# extra/special/per/atom {n}: room for the {n} 1-2, 1-3 and 1-4 partners an atom has at most;"
         ));
+        line("# fix bond/break rewrites those lists after a break with no bound check".into());
+        line(format!("read_data data.lammps extra/special/per/atom {n}"));
     } else {
         line("read_data data.lammps".into());
     }
@@ -143,8 +146,9 @@ fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
         thermo.push_str(" f_BRK[1] f_BRK[2]");
     }
     line(format!("thermo_style custom {thermo}"));
-    // Thermo `ke` is ½ dof·T of the temperature compute, whose 3N − 3 degrees of
-    // freedom make it (3N − 3)/3N of Σ½mv² (0 for one particle); with all 3N it is Σ½mv².
+    // Thermo `ke` is ½·dof·T of the temperature compute, T = Σmv²/dof: Σ½mv² while
+    // dof > 0, but the default dof = 3N − 3 leaves one particle none, and LAMMPS then
+    // prints T = ke = 0. Counting all 3N makes `ke` Σ½mv² for any N.
     line("compute_modify thermo_temp extra/dof 0".into());
     line("thermo_modify norm no format float %.17g".into());
     line(format!("thermo {}", r.thermo_every));

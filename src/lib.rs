@@ -31,6 +31,7 @@ pub mod model;
 pub mod neighbor;
 pub mod run;
 pub mod scene;
+pub mod schedule;
 pub mod stability;
 pub mod sweep;
 pub mod system;

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 
 use hvi_dem::compare;
 use hvi_dem::error::Error;
@@ -15,18 +15,30 @@ use hvi_dem::run::{resume, run, run_folder, RunOptions, Summary};
 use hvi_dem::scene::{memory_estimate, Scene, DEFAULT_SCENE};
 use hvi_dem::stability::{effective_relative_speed, stability};
 
-/// Print a line to stdout. A closed pipe (`hvi-dem check x | head -1`) ends the program
-/// quietly instead of panicking; any other write error is reported.
-macro_rules! say {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        if let Err(e) = writeln!(std::io::stdout(), $($arg)*) {
-            if e.kind() != std::io::ErrorKind::BrokenPipe {
-                eprintln!("error: cannot write to stdout: {e}");
-            }
-            std::process::exit(if e.kind() == std::io::ErrorKind::BrokenPipe { 0 } else { 1 });
+/// Write `text` to stdout: the one path every command's output takes. A closed pipe
+/// (`hvi-dem check x | head -1`) ends the program quietly with exit code 0 — every
+/// command writes its files before it prints, so nothing is lost; any other write error
+/// (`> /dev/full`) ends it with a one-line error and exit code 1.
+fn write_stdout(text: std::fmt::Arguments) {
+    use std::io::Write as _;
+    let written = {
+        let mut out = std::io::stdout().lock();
+        out.write_fmt(text).and_then(|()| out.flush())
+    };
+    if let Err(e) = written {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
         }
-    }};
+        eprintln!("error: cannot write to stdout: {e}");
+        std::process::exit(1);
+    }
+}
+
+/// Print a line to stdout, through [`write_stdout`].
+macro_rules! say {
+    ($($arg:tt)*) => {
+        write_stdout(format_args!("{}\n", format_args!($($arg)*)))
+    };
 }
 
 #[derive(Parser)]
@@ -43,89 +55,116 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scene (the embedded default when none is given).
-    Run {
-        /// Scene file (TOML).
-        scene: Option<PathBuf>,
-        /// Output folder [default: out/NAME].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Replace the output folder if it exists.
-        #[arg(long)]
-        force: bool,
-        /// Run even when dt is above the hard stability bound.
-        #[arg(long)]
-        force_dt: bool,
-        /// Stop after this step with a checkpoint, to be continued by `resume`.
-        #[arg(long, value_name = "STEP")]
-        stop_after: Option<u64>,
-    },
+    Run(RunArgs),
     /// Continue an interrupted run from its latest checkpoint.
-    Resume {
-        /// The run folder (DIR or DIR.partial).
-        dir: PathBuf,
-        /// Stop after this step with a checkpoint, to be continued by `resume`.
-        #[arg(long, value_name = "STEP")]
-        stop_after: Option<u64>,
-    },
+    Resume(ResumeArgs),
     /// Fragments and debris cloud of a finished run folder (rewrites its analysis files).
-    Analyze {
-        /// Run folder written by `hvi-dem run`.
-        dir: PathBuf,
-    },
+    Analyze(AnalyzeArgs),
     /// Run a parameter sweep (resumable; points in parallel) and write OUT/table.csv.
-    Sweep {
-        /// Sweep file (TOML).
-        sweep: PathBuf,
-        /// Output folder [default: out/sweeps/NAME].
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    Sweep(SweepArgs),
     /// Fit ε, κ, r_cut to target observables of a reference impact (bounded runs).
-    Calibrate {
-        /// Calibration file (TOML).
-        spec: PathBuf,
-        /// Output folder [default: out/calibrations/NAME].
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    Calibrate(CalibrateArgs),
     /// Print a scene to edit.
-    Scene {
-        /// The embedded default scene.
-        #[arg(long)]
-        default: bool,
-    },
+    Scene(SceneArgs),
     /// Validate a scene and print its size, memory estimate and dt bounds.
-    Check {
-        /// Scene file (TOML).
-        scene: PathBuf,
-    },
+    Check(CheckArgs),
     /// Write the LAMMPS deck of a scene: in.lammps and data.lammps.
-    Deck {
-        /// Scene file (TOML).
-        scene: PathBuf,
-        /// Folder to write into (created if needed; the two files are replaced).
-        #[arg(long)]
-        out: PathBuf,
-    },
+    Deck(DeckArgs),
     /// Compare two runs' dumps frame by frame by particle id (runs: dump files or folders
     /// holding dump.lammpstrj).
-    Compare {
-        run_a: PathBuf,
-        run_b: PathBuf,
-        /// A second run of B's code: B–ENVELOPE is the divergence A–B is held to.
-        #[arg(long)]
-        envelope: Option<PathBuf>,
-        /// Bound at step n = max(FACTOR × running max of the envelope, n·u·X), u = 2^-53,
-        /// X = B's largest coordinate (speed for |Δv|).
-        #[arg(long, default_value_t = 30.0)]
-        factor: f64,
-        /// Time step (τ) for the time axis [default: from the run folders].
-        #[arg(long)]
-        dt: Option<f64>,
-        /// Write the table (compare.tsv) and the plot (compare.png) into this folder.
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    Compare(CompareArgs),
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// Scene file (TOML).
+    scene: Option<PathBuf>,
+    /// Output folder [default: out/NAME].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Replace the output folder if it exists.
+    #[arg(long)]
+    force: bool,
+    /// Run even when dt is above the hard stability bound.
+    #[arg(long)]
+    force_dt: bool,
+    /// Stop after this step with a checkpoint, to be continued by `resume`.
+    #[arg(long, value_name = "STEP")]
+    stop_after: Option<u64>,
+}
+
+#[derive(Args)]
+struct ResumeArgs {
+    /// The run folder (DIR or DIR.partial).
+    dir: PathBuf,
+    /// Stop after this step with a checkpoint, to be continued by `resume`.
+    #[arg(long, value_name = "STEP")]
+    stop_after: Option<u64>,
+}
+
+#[derive(Args)]
+struct AnalyzeArgs {
+    /// Run folder written by `hvi-dem run`.
+    dir: PathBuf,
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    /// Sweep file (TOML).
+    sweep: PathBuf,
+    /// Output folder [default: out/sweeps/NAME].
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct CalibrateArgs {
+    /// Calibration file (TOML).
+    spec: PathBuf,
+    /// Output folder [default: out/calibrations/NAME].
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct SceneArgs {
+    /// The embedded default scene.
+    #[arg(long)]
+    default: bool,
+}
+
+#[derive(Args)]
+struct CheckArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+}
+
+#[derive(Args)]
+struct DeckArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Folder to write into (created if needed; the two files are replaced).
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    run_a: PathBuf,
+    run_b: PathBuf,
+    /// A second run of B's code: B–ENVELOPE is the divergence A–B is held to.
+    #[arg(long)]
+    envelope: Option<PathBuf>,
+    /// Bound at step n = max(FACTOR × running max of the envelope, n·u·X), u = 2^-53,
+    /// X = B's largest coordinate (speed for |Δv|).
+    #[arg(long, default_value_t = 30.0)]
+    factor: f64,
+    /// Time step (τ) for the time axis [default: from the run folders].
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Write the table (compare.tsv) and the plot (compare.png) into this folder.
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -141,151 +180,152 @@ fn main() -> ExitCode {
 
 fn dispatch(command: Command) -> Result<(), Error> {
     match command {
-        Command::Run {
-            scene,
-            out,
-            force,
-            force_dt,
-            stop_after,
-        } => {
-            let scene = load(scene.as_deref())?;
-            let out = out.unwrap_or_else(|| Path::new("out").join(&scene.name));
-            let opts = RunOptions {
-                overwrite: force,
-                force_dt,
-                progress: std::io::stderr().is_terminal(),
-                interrupt: Some(interrupt_flag()?),
-                stop_after,
-            };
-            let s = run(&scene, &out, &opts)?;
-            report(&s, &out);
-            Ok(())
-        }
-        Command::Resume { dir, stop_after } => {
-            let opts = RunOptions {
-                progress: std::io::stderr().is_terminal(),
-                interrupt: Some(interrupt_flag()?),
-                stop_after,
-                ..Default::default()
-            };
-            let s = resume(&dir, &opts)?;
-            report(&s, &run_folder(&dir));
-            Ok(())
-        }
-        Command::Analyze { dir } => {
-            let (scene, snap) = hvi_dem::analysis::read_run(&dir)?;
-            let a = hvi_dem::analysis::analyze(&scene, &snap, snap.step as f64 * scene.run.dt)?;
-            a.write(&dir, &snap)?;
-            if let Some(u) = scene.units()? {
-                say!("{}", u.describe());
-            }
-            say!("{}", a.describe());
-            Ok(())
-        }
-        Command::Sweep { sweep, out } => {
-            let (spec, base) = hvi_dem::sweep::SweepSpec::load(&sweep)?;
-            let out = out.unwrap_or_else(|| Path::new("out/sweeps").join(&spec.name));
-            let started = std::time::Instant::now();
-            let outcomes = hvi_dem::sweep::sweep(&spec, &base, &out)?;
-            say!("{}", hvi_dem::sweep::TABLE_HEADER);
-            for o in &outcomes {
-                say!("{}", hvi_dem::sweep::row(o));
-            }
-            say!(
-                "{} points ({} resumed) in {:.1} s; table in {}",
-                outcomes.len(),
-                outcomes.iter().filter(|o| o.resumed).count(),
-                started.elapsed().as_secs_f64(),
-                out.join("table.csv").display()
-            );
-            Ok(())
-        }
-        Command::Calibrate { spec, out } => {
-            let (spec, base) = hvi_dem::calibrate::CalibrationSpec::load(&spec)?;
-            let out = out.unwrap_or_else(|| Path::new("out/calibrations").join(&spec.name));
-            let evals = hvi_dem::calibrate::calibrate(&spec, &base, &out)?;
-            let best = hvi_dem::calibrate::best(&evals);
-            say!(
-                "{} runs; best misfit Σ((obs − target)/target)² = {:.4e}",
-                evals.len(),
-                best.misfit
-            );
-            for (k, v) in &best.params {
-                say!("  {k} = {v:.6}");
-            }
-            for (k, t) in &spec.target {
-                let o = best.observed[k];
-                say!("  {k}: {o:.4} (target {t}, {:+.2}%)", 100.0 * (o - t) / t);
-            }
-            say!("table in {}", out.join("calibration.csv").display());
-            Ok(())
-        }
-        Command::Scene { default } => {
-            if !default {
-                return Err(Error::Input(
-                    "scene: say which scene to print: --default".into(),
-                ));
-            }
-            say!("{}", DEFAULT_SCENE.trim_end());
-            Ok(())
-        }
-        Command::Check { scene } => {
-            let scene = Scene::load(&scene)?;
-            let sys = scene.build()?;
-            let st = stability(
-                &scene.material,
-                effective_relative_speed(&scene.material, &sys),
-            );
-            let dt = scene.run.dt;
-            say!(
-                "scene {}: {} particles, {} bonds, {} bodies",
-                scene.name,
-                sys.len(),
-                sys.bonds.len(),
-                scene.bodies.len()
-            );
-            for (k, name) in sys.body_names.iter().enumerate() {
-                let n = sys.body.iter().filter(|&&b| b as usize == k).count();
-                say!("  body[{k}] {name}: {n} particles");
-            }
-            say!(
-                "memory estimate: {:.1} MB",
-                memory_estimate(sys.len() as f64) / 1e6
-            );
-            say!(
-                "stability: v_rel = {:.4} σ/τ, r_min = {:.4} σ, ω_bond = {:.3}, ω_contact = {:.3} (1/τ)",
-                st.v_rel, st.r_min, st.omega_bond, st.omega_contact
-            );
-            say!(
-                "dt = {dt}: hard bound {:.4e}, accuracy bound {:.4e} ({})",
-                st.dt_hard,
-                st.dt_accurate,
-                verdict(dt, &st)
-            );
-            say!(
-                "steps: {} (simulated time {} τ)",
-                scene.steps(),
-                scene.steps() as f64 * dt
-            );
-            Ok(())
-        }
-        Command::Deck { scene, out } => deck(&scene, &out),
-        Command::Compare {
-            run_a,
-            run_b,
-            envelope,
-            factor,
-            dt,
-            out,
-        } => compare_runs(
-            &run_a,
-            &run_b,
-            envelope.as_deref(),
-            factor,
-            dt,
-            out.as_deref(),
-        ),
+        Command::Run(a) => cmd_run(a),
+        Command::Resume(a) => cmd_resume(a),
+        Command::Analyze(a) => cmd_analyze(a),
+        Command::Sweep(a) => cmd_sweep(a),
+        Command::Calibrate(a) => cmd_calibrate(a),
+        Command::Scene(a) => cmd_scene(a),
+        Command::Check(a) => cmd_check(a),
+        Command::Deck(a) => cmd_deck(a),
+        Command::Compare(a) => cmd_compare(a),
     }
+}
+
+fn cmd_run(a: RunArgs) -> Result<(), Error> {
+    let scene = load(a.scene.as_deref())?;
+    let out = a.out.unwrap_or_else(|| Path::new("out").join(&scene.name));
+    let opts = RunOptions {
+        overwrite: a.force,
+        force_dt: a.force_dt,
+        progress: std::io::stderr().is_terminal(),
+        interrupt: Some(interrupt_flag()?),
+        stop_after: a.stop_after,
+    };
+    let s = run(&scene, &out, &opts)?;
+    report(&s, &out);
+    Ok(())
+}
+
+fn cmd_resume(a: ResumeArgs) -> Result<(), Error> {
+    let opts = RunOptions {
+        progress: std::io::stderr().is_terminal(),
+        interrupt: Some(interrupt_flag()?),
+        stop_after: a.stop_after,
+        ..Default::default()
+    };
+    let s = resume(&a.dir, &opts)?;
+    report(&s, &run_folder(&a.dir));
+    Ok(())
+}
+
+fn cmd_analyze(a: AnalyzeArgs) -> Result<(), Error> {
+    let (scene, snap) = hvi_dem::analysis::read_run(&a.dir)?;
+    let analysis = hvi_dem::analysis::analyze(&scene, &snap, snap.step as f64 * scene.run.dt)?;
+    analysis.write(&a.dir, &snap)?;
+    if let Some(u) = scene.units()? {
+        say!("{}", u.describe());
+    }
+    say!("{}", analysis.describe());
+    Ok(())
+}
+
+fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
+    let (spec, base) = hvi_dem::sweep::SweepSpec::load(&a.sweep)?;
+    let out = a
+        .out
+        .unwrap_or_else(|| Path::new("out/sweeps").join(&spec.name));
+    let started = std::time::Instant::now();
+    let outcomes = hvi_dem::sweep::sweep(&spec, &base, &out)?;
+    say!("{}", hvi_dem::sweep::TABLE_HEADER);
+    for o in &outcomes {
+        say!("{}", hvi_dem::sweep::row(o));
+    }
+    say!(
+        "{} points ({} resumed) in {:.1} s; table in {}",
+        outcomes.len(),
+        outcomes.iter().filter(|o| o.resumed).count(),
+        started.elapsed().as_secs_f64(),
+        out.join("table.csv").display()
+    );
+    Ok(())
+}
+
+fn cmd_calibrate(a: CalibrateArgs) -> Result<(), Error> {
+    let (spec, base) = hvi_dem::calibrate::CalibrationSpec::load(&a.spec)?;
+    let out = a
+        .out
+        .unwrap_or_else(|| Path::new("out/calibrations").join(&spec.name));
+    let evals = hvi_dem::calibrate::calibrate(&spec, &base, &out)?;
+    let best = hvi_dem::calibrate::best(&evals);
+    say!(
+        "{} runs; best misfit Σ((obs − target)/target)² = {:.4e}",
+        evals.len(),
+        best.misfit
+    );
+    for (k, v) in &best.params {
+        say!("  {k} = {v:.6}");
+    }
+    for (k, t) in &spec.target {
+        let o = best.observed[k];
+        say!("  {k}: {o:.4} (target {t}, {:+.2}%)", 100.0 * (o - t) / t);
+    }
+    say!("table in {}", out.join("calibration.csv").display());
+    Ok(())
+}
+
+fn cmd_scene(a: SceneArgs) -> Result<(), Error> {
+    if !a.default {
+        return Err(Error::Input(
+            "scene: say which scene to print: --default".into(),
+        ));
+    }
+    say!("{}", DEFAULT_SCENE.trim_end());
+    Ok(())
+}
+
+fn cmd_check(a: CheckArgs) -> Result<(), Error> {
+    let scene = Scene::load(&a.scene)?;
+    let sys = scene.build()?;
+    let st = stability(
+        &scene.material,
+        effective_relative_speed(&scene.material, &sys),
+    );
+    let dt = scene.run.dt;
+    say!(
+        "scene {}: {} particles, {} bonds, {} bodies",
+        scene.name,
+        sys.len(),
+        sys.bonds.len(),
+        scene.bodies.len()
+    );
+    for (k, name) in sys.body_names.iter().enumerate() {
+        let n = sys.body.iter().filter(|&&b| b as usize == k).count();
+        say!("  body[{k}] {name}: {n} particles");
+    }
+    say!(
+        "memory estimate: {:.1} MB",
+        memory_estimate(sys.len() as f64) / 1e6
+    );
+    say!(
+        "stability: v_rel = {:.4} σ/τ, r_min = {:.4} σ, ω_bond = {:.3}, ω_contact = {:.3} (1/τ)",
+        st.v_rel,
+        st.r_min,
+        st.omega_bond,
+        st.omega_contact
+    );
+    say!(
+        "dt = {dt}: hard bound {:.4e}, accuracy bound {:.4e} ({})",
+        st.dt_hard,
+        st.dt_accurate,
+        verdict(dt, &st)
+    );
+    say!(
+        "steps: {} (simulated time {} τ)",
+        scene.steps(),
+        scene.steps() as f64 * dt
+    );
+    Ok(())
 }
 
 /// Print what a run did; for one that stopped early, how to continue it.
@@ -340,49 +380,48 @@ fn interrupt_flag() -> Result<Arc<AtomicBool>, Error> {
     Ok(flag)
 }
 
-fn deck(scene_path: &Path, out: &Path) -> Result<(), Error> {
-    let scene = Scene::load(scene_path)?;
+fn cmd_deck(a: DeckArgs) -> Result<(), Error> {
+    let scene = Scene::load(&a.scene)?;
     let sys = scene.build()?;
     let deck = lammps::deck(&scene, &sys, lammps::DeckOptions::default())?;
-    lammps::write_deck(out, &deck)?;
-    println!(
+    lammps::write_deck(&a.out, &deck)?;
+    say!(
         "deck of scene {}: {} atoms, {} bonds, {} steps; in {}",
         scene.name,
         sys.len(),
         sys.bonds.len(),
         scene.steps(),
-        out.display()
+        a.out.display()
     );
-    println!(
+    say!(
         "run it: cd {} && lmp -in in.lammps   (or mpirun -np N lmp -in in.lammps)",
-        out.display()
+        a.out.display()
     );
     Ok(())
 }
 
-fn compare_runs(
-    a: &Path,
-    b: &Path,
-    envelope: Option<&Path>,
-    factor: f64,
-    dt: Option<f64>,
-    out: Option<&Path>,
-) -> Result<(), Error> {
-    let (ra, rb) = (compare::load_run(a)?, compare::load_run(b)?);
-    let dt = dt.or(ra.dt).or(rb.dt);
-    let bound = compare::Bound::new(factor, &rb);
+/// Compare the runs; with `--out`, the table and plot are written before anything is
+/// printed.
+fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
+    let (ra, rb) = (compare::load_run(&a.run_a)?, compare::load_run(&a.run_b)?);
+    let dt = a.dt.or(ra.dt).or(rb.dt);
+    let bound = compare::Bound::new(a.factor, &rb);
     let err = compare::compare(&ra, &rb)?;
-    let env = match envelope {
+    let env = match &a.envelope {
         Some(c) => Some(compare::compare(&rb, &compare::load_run(c)?)?),
         None => None,
     };
     let table = compare::table(&err, env.as_deref().map(|e| (e, &bound)), dt);
-    print!("{table}");
     let last = err.last().expect("compare returns at least one point");
+    let written = match &a.out {
+        Some(dir) => Some(write_comparison(dir, &table, &err, env.as_deref())?),
+        None => None,
+    };
+    write_stdout(format_args!("{table}"));
     let worst = err
         .iter()
         .fold((0.0f64, 0.0f64), |m, p| (m.0.max(p.dx), m.1.max(p.dv)));
-    println!(
+    say!(
         "{} common frames to step {}: max |Δx| = {:.3e} σ, max |Δv| = {:.3e} σ/τ",
         err.len(),
         last.step,
@@ -391,7 +430,7 @@ fn compare_runs(
     );
     if let Some(env) = &env {
         match compare::first_exit(&err, env, &bound) {
-            Some((p, what)) => println!(
+            Some((p, what)) => say!(
                 "leaves the envelope at step {}{}: {what} (|Δx| {:.3e}, |Δv| {:.3e}; bound = max({} × envelope, n·u·X))",
                 p.step,
                 dt.map_or(String::new(), |dt| format!(" (t = {} τ)", p.step as f64 * dt)),
@@ -399,38 +438,49 @@ fn compare_runs(
                 p.dv,
                 bound.factor
             ),
-            None => println!(
+            None => say!(
                 "within the envelope at every common frame (bound = max({} × envelope, n·u·X))",
                 bound.factor
             ),
         }
     }
-    if let Some(dir) = out {
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-        let p = dir.join("compare.tsv");
-        hvi_dem::io::atomic::write(&p, table.as_bytes())?;
-        let series = |f: fn(&compare::Point) -> f64, pts: &[compare::Point]| -> Vec<(u64, f64)> {
-            pts.iter().map(|p| (p.step, f(p))).collect()
-        };
-        let mut lines = vec![
-            (series(|p| p.dx, &err), [200, 30, 30]),
-            (series(|p| p.dv, &err), [240, 150, 30]),
-        ];
-        if let Some(env) = &env {
-            lines.push((series(|p| p.dx, env), [30, 60, 200]));
-            lines.push((series(|p| p.dv, env), [60, 180, 220]));
-        }
-        let refs: Vec<compare::Series> = lines.iter().map(|(s, c)| (s.as_slice(), *c)).collect();
-        let png = dir.join("compare.png");
-        let (d0, d1) = compare::plot_png(&png, &refs)?;
-        println!(
-            "wrote {} and {}: log y from 1e{d0} to 1e{d1} (grey line per decade), x = step 0..{}; red |Δx| A–B, orange |Δv| A–B, blue |Δx| B–envelope, cyan |Δv| B–envelope",
-            p.display(),
-            png.display(),
-            last.step
-        );
+    if let Some(line) = written {
+        say!("{line}");
     }
     Ok(())
+}
+
+/// Write the comparison's table (`compare.tsv`) and plot (`compare.png`) into `dir`;
+/// returns the line that says what they hold.
+fn write_comparison(
+    dir: &Path,
+    table: &str,
+    err: &[compare::Point],
+    env: Option<&[compare::Point]>,
+) -> Result<String, Error> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let p = dir.join("compare.tsv");
+    hvi_dem::io::atomic::write(&p, table.as_bytes())?;
+    let series = |f: fn(&compare::Point) -> f64, pts: &[compare::Point]| -> Vec<(u64, f64)> {
+        pts.iter().map(|p| (p.step, f(p))).collect()
+    };
+    let mut lines = vec![
+        (series(|p| p.dx, err), [200, 30, 30]),
+        (series(|p| p.dv, err), [240, 150, 30]),
+    ];
+    if let Some(env) = env {
+        lines.push((series(|p| p.dx, env), [30, 60, 200]));
+        lines.push((series(|p| p.dv, env), [60, 180, 220]));
+    }
+    let refs: Vec<compare::Series> = lines.iter().map(|(s, c)| (s.as_slice(), *c)).collect();
+    let png = dir.join("compare.png");
+    let (d0, d1) = compare::plot_png(&png, &refs)?;
+    let last = err.last().map_or(0, |p| p.step);
+    Ok(format!(
+        "wrote {} and {}: log y from 1e{d0} to 1e{d1} (grey line per decade), x = step 0..{last}; red |Δx| A–B, orange |Δv| A–B, blue |Δx| B–envelope, cyan |Δv| B–envelope",
+        p.display(),
+        png.display(),
+    ))
 }
 
 fn verdict(dt: f64, st: &hvi_dem::stability::Stability) -> &'static str {

@@ -28,6 +28,7 @@ use crate::io::atomic::{self, Stream};
 use crate::io::{dump, thermo};
 use crate::ledger::Ledger;
 use crate::scene::Scene;
+use crate::schedule::Schedule;
 use crate::stability::{effective_relative_speed, stability, Stability};
 
 /// How a run is carried out, beyond the scene.
@@ -119,6 +120,7 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
     let started = Instant::now();
     let job = Job {
         scene,
+        schedule: Schedule::of(scene),
         stab,
         staging: staging.clone(),
         out: out.to_path_buf(),
@@ -129,9 +131,9 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
     let first = Ledger::of(&engine);
     let mut files = Files {
         thermo: Stream::create(&staging.join("thermo.tsv"))?,
-        dump: match r.dump_every {
-            0 => None,
-            _ => Some(Stream::create(&staging.join("dump.lammpstrj"))?),
+        dump: match job.schedule.dump_every {
+            None => None,
+            Some(_) => Some(Stream::create(&staging.join("dump.lammpstrj"))?),
         },
     };
     atomic::write(&staging.join("scene.toml"), scene.to_toml().as_bytes())?;
@@ -139,7 +141,7 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
         thermo::write_header(w)?;
         thermo::write_row(w, &first, &first)
     })?;
-    if let Some(d) = files.dump.as_mut() {
+    if let Some(d) = files.dump.as_mut().filter(|_| job.schedule.dump_at(0)) {
         d.put(|w| dump::write_frame(w, 0, &engine.sys))?;
     }
     let progress = Progress {
@@ -216,11 +218,12 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
             ck.step
         )));
     }
+    let schedule = Schedule::of(&scene);
     let files = Files {
         thermo: Stream::resume(&staging.join("thermo.tsv"), ck.thermo_len)?,
-        dump: match r.dump_every {
-            0 => None,
-            _ => Some(Stream::resume(
+        dump: match schedule.dump_every {
+            None => None,
+            Some(_) => Some(Stream::resume(
                 &staging.join("dump.lammpstrj"),
                 ck.dump_len,
             )?),
@@ -237,6 +240,7 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
     };
     let job = Job {
         scene: &scene,
+        schedule,
         stab,
         staging,
         out,
@@ -287,6 +291,8 @@ pub fn run_folder(dir: &Path) -> PathBuf {
 /// One run being carried out: what it runs and where it writes.
 struct Job<'a> {
     scene: &'a Scene,
+    /// Which steps write thermo rows, dump frames and checkpoints.
+    schedule: Schedule,
     stab: Stability,
     /// `DIR.partial`, where everything is written until the run is complete.
     staging: PathBuf,
@@ -317,8 +323,8 @@ struct Files {
 
 impl Job<'_> {
     /// Step `engine` to the end of the scene, writing thermo rows, dump frames and
-    /// checkpoints; stop early, with a checkpoint and an incomplete summary, when
-    /// interrupted or at `opts.stop_after`.
+    /// checkpoints on the schedule; stop early, with a checkpoint and an incomplete
+    /// summary, when interrupted or at `opts.stop_after`.
     fn drive(
         &self,
         mut engine: Engine,
@@ -326,73 +332,23 @@ impl Job<'_> {
         mut files: Files,
         started: Instant,
     ) -> Result<Summary, Error> {
-        let r = &self.scene.run;
-        let steps = self.scene.steps();
-        let (stab, dt) = (&self.stab, r.dt);
-        let written = |e: Error, p: &Progress, step: u64| self.kept(e, p, step);
-        if p.checkpoint.is_none() {
+        let steps = self.schedule.steps;
+        if p.checkpoint.is_none() && self.schedule.checkpoint_at(engine.step) {
             self.checkpoint(&engine, &mut p, &mut files, started)
-                .map_err(|e| written(e, &p, 0))?;
+                .map_err(|e| self.kept(e, &p, engine.step))?;
         }
         let bar = progress_bar(steps, self.opts.progress);
         bar.set_position(engine.step);
-        let tolerance = 0.05;
         for step in engine.step + 1..=steps {
-            let tally = step % r.thermo_every == 0 || step == steps;
-            let dump_now = r.dump_every > 0 && step % r.dump_every == 0;
             // Every step that writes output is checked first, so no output holds a
             // non-finite value or a state past a ledger jump (NaN propagates, so a blow-up
             // between outputs is caught at the next one).
-            let check = tally || dump_now;
+            let check = self.schedule.writes_at(step);
             engine.step(check);
             let output_clock = Instant::now();
             if check {
-                if let Some((i, what)) = engine.first_non_finite() {
-                    return Err(self.failed(blow_up(
-                        step,
-                        i + 1,
-                        &format!("non-finite {what}"),
-                        stab,
-                        dt,
-                    )));
-                }
-                let now = Ledger::of(&engine);
-                let err = now.relative_error(&p.first);
-                if !err.is_finite() || err > tolerance {
-                    let i = engine
-                        .sys
-                        .force
-                        .iter()
-                        .enumerate()
-                        .max_by(|a, b| a.1.norm_squared().total_cmp(&b.1.norm_squared()))
-                        .map_or(0, |(i, _)| i);
-                    return Err(self.failed(blow_up(
-                        step,
-                        i + 1,
-                        &format!(
-                            "ledger error {err:.3e} above {tolerance} (largest force on this particle)"
-                        ),
-                        stab,
-                        dt,
-                    )));
-                }
-                if tally {
-                    p.last = now;
-                    p.max_err = p.max_err.max(err);
-                    let first = p.first;
-                    files
-                        .thermo
-                        .put(|w| thermo::write_row(w, &now, &first))
-                        .map_err(|e| written(e, &p, step))?;
-                    bar.set_message(format!(
-                        "ledger ΔE/E {err:.2e}  bonds broken {}",
-                        now.breaks
-                    ));
-                }
-            }
-            if let Some(d) = files.dump.as_mut().filter(|_| dump_now) {
-                d.put(|w| dump::write_frame(w, step, &engine.sys))
-                    .map_err(|e| written(e, &p, step))?;
+                let sound = self.sound(&engine, &p.first, step)?;
+                self.write_step(&engine, &mut p, &mut files, &bar, step, sound)?;
             }
             if step % 64 == 0 {
                 bar.set_position(step);
@@ -401,49 +357,148 @@ impl Job<'_> {
             if step == steps {
                 break;
             }
-            let signalled = self
-                .opts
-                .interrupt
-                .as_ref()
-                .is_some_and(|f| f.load(Ordering::Relaxed));
-            let stop = signalled || self.opts.stop_after == Some(step);
-            if stop || (r.checkpoint_every > 0 && step % r.checkpoint_every == 0) {
-                self.checkpoint(&engine, &mut p, &mut files, started)
-                    .map_err(|e| written(e, &p, step))?;
-            }
-            if stop {
-                bar.finish_and_clear();
-                let summary = self
-                    .summary(&engine, &p, started, None)
-                    .map_err(|e| written(e, &p, step))?;
-                self.write_summary(&summary)
-                    .map_err(|e| written(e, &p, step))?;
-                if signalled {
-                    return Err(Error::Run(format!(
-                        "interrupted at step {step} of {steps}: checkpoint written in {}; continue with `hvi-dem resume {}`",
-                        self.staging.display(),
-                        self.out.display()
-                    )));
-                }
+            if let Some(summary) =
+                self.checkpoint_or_stop(&engine, &mut p, &mut files, &bar, started)?
+            {
                 return Ok(summary);
             }
         }
         bar.finish_and_clear();
-        let step = engine.step;
-        files.thermo.sync().map_err(|e| written(e, &p, step))?;
-        if let Some(d) = files.dump.as_mut() {
-            d.sync().map_err(|e| written(e, &p, step))?;
+        self.finish(&engine, &p, &mut files, started)
+    }
+
+    /// The blow-up check of a step that writes output: a non-finite position or
+    /// velocity or force, or a relative ledger error `|E − E₀| / |E₀|` above 5 %, ends the run
+    /// (and removes its staging folder). Returns the ledger now and its relative error.
+    fn sound(&self, engine: &Engine, first: &Ledger, step: u64) -> Result<(Ledger, f64), Error> {
+        let (stab, dt) = (&self.stab, self.scene.run.dt);
+        let tolerance = 0.05;
+        if let Some((i, what)) = engine.first_non_finite() {
+            return Err(self.failed(blow_up(
+                step,
+                i + 1,
+                &format!("non-finite {what}"),
+                stab,
+                dt,
+            )));
         }
-        let analysis = self
-            .analyze(&engine, step)
-            .map_err(|e| written(e, &p, step))?;
+        let now = Ledger::of(engine);
+        let err = now.relative_error(first);
+        if !err.is_finite() || err > tolerance {
+            let i = engine
+                .sys
+                .force
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.norm_squared().total_cmp(&b.1.norm_squared()))
+                .map_or(0, |(i, _)| i);
+            return Err(self.failed(blow_up(
+                step,
+                i + 1,
+                &format!(
+                    "ledger error {err:.3e} above {tolerance} (largest force on this particle)"
+                ),
+                stab,
+                dt,
+            )));
+        }
+        Ok((now, err))
+    }
+
+    /// The output of a checked `step`: its thermo row (and the tallies and progress
+    /// message that go with it), then its dump frame, each when the schedule has one.
+    fn write_step(
+        &self,
+        engine: &Engine,
+        p: &mut Progress,
+        files: &mut Files,
+        bar: &ProgressBar,
+        step: u64,
+        (now, err): (Ledger, f64),
+    ) -> Result<(), Error> {
+        if self.schedule.thermo_at(step) {
+            p.last = now;
+            p.max_err = p.max_err.max(err);
+            let first = p.first;
+            files
+                .thermo
+                .put(|w| thermo::write_row(w, &now, &first))
+                .map_err(|e| self.kept(e, p, step))?;
+            bar.set_message(format!(
+                "ledger ΔE/E {err:.2e}  bonds broken {}",
+                now.breaks
+            ));
+        }
+        if let Some(d) = files.dump.as_mut().filter(|_| self.schedule.dump_at(step)) {
+            d.put(|w| dump::write_frame(w, step, &engine.sys))
+                .map_err(|e| self.kept(e, p, step))?;
+        }
+        Ok(())
+    }
+
+    /// After a step before the last: a checkpoint when the schedule has one, or when the
+    /// run is interrupted or reaches `opts.stop_after`; those two also stop it, with an
+    /// incomplete summary. Returns that summary at `--stop-after`, an error saying how to
+    /// continue when interrupted, and `None` to go on.
+    fn checkpoint_or_stop(
+        &self,
+        engine: &Engine,
+        p: &mut Progress,
+        files: &mut Files,
+        bar: &ProgressBar,
+        started: Instant,
+    ) -> Result<Option<Summary>, Error> {
+        let step = engine.step;
+        let signalled = self
+            .opts
+            .interrupt
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed));
+        let stop = signalled || self.opts.stop_after == Some(step);
+        if stop || self.schedule.checkpoint_at(step) {
+            self.checkpoint(engine, p, files, started)
+                .map_err(|e| self.kept(e, p, step))?;
+        }
+        if !stop {
+            return Ok(None);
+        }
+        bar.finish_and_clear();
         let summary = self
-            .summary(&engine, &p, started, analysis)
-            .map_err(|e| written(e, &p, step))?;
+            .summary(engine, p, started, None)
+            .map_err(|e| self.kept(e, p, step))?;
         self.write_summary(&summary)
-            .map_err(|e| written(e, &p, step))?;
+            .map_err(|e| self.kept(e, p, step))?;
+        if signalled {
+            return Err(Error::Run(format!(
+                "interrupted at step {step} of {}: checkpoint written in {}; continue with `hvi-dem resume {}`",
+                self.schedule.steps,
+                self.staging.display(),
+                self.out.display()
+            )));
+        }
+        Ok(Some(summary))
+    }
+
+    /// The end of a complete run: sync the streams, write the final state, analysis and
+    /// summary, drop the checkpoints and rename `DIR.partial` to `DIR`.
+    fn finish(
+        &self,
+        engine: &Engine,
+        p: &Progress,
+        files: &mut Files,
+        started: Instant,
+    ) -> Result<Summary, Error> {
+        let step = engine.step;
+        let kept = |e: Error| self.kept(e, p, step);
+        files.thermo.sync().map_err(kept)?;
+        if let Some(d) = files.dump.as_mut() {
+            d.sync().map_err(kept)?;
+        }
+        let analysis = self.analyze(engine, step).map_err(kept)?;
+        let summary = self.summary(engine, p, started, analysis).map_err(kept)?;
+        self.write_summary(&summary).map_err(kept)?;
         let ckdir = checkpoint::folder(&self.staging);
-        fs::remove_dir_all(&ckdir).map_err(|e| written(Error::io(&ckdir, e), &p, step))?;
+        fs::remove_dir_all(&ckdir).map_err(|e| kept(Error::io(&ckdir, e)))?;
         finish_output(&self.staging, &self.out)?;
         Ok(summary)
     }

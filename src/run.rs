@@ -367,9 +367,9 @@ impl Job<'_> {
         self.finish(&engine, &p, &mut files, started)
     }
 
-    /// The blow-up check of a step that writes output: a non-finite position or
-    /// velocity or force, or a relative ledger error `|E − E₀| / |E₀|` above 5 %, ends the run
-    /// (and removes its staging folder). Returns the ledger now and its relative error.
+    /// The blow-up check of a step that writes output: a non-finite position, velocity
+    /// or force, or a relative ledger error `|E − E₀| / |E₀|` above 5 %, ends the run (and
+    /// removes its staging folder). Returns the ledger now and its relative error.
     fn sound(&self, engine: &Engine, first: &Ledger, step: u64) -> Result<(Ledger, f64), Error> {
         let (stab, dt) = (&self.stab, self.scene.run.dt);
         let tolerance = 0.05;

@@ -592,7 +592,8 @@ impl Job<'_> {
             stage_seconds: engine.times(),
             output_seconds: p.output_seconds,
             wall_seconds: wall,
-            atom_steps_per_second: engine.sys().len() as f64 * engine.steps_taken() as f64 / wall.max(1e-9),
+            atom_steps_per_second: engine.sys().len() as f64 * engine.steps_taken() as f64
+                / wall.max(1e-9),
             units: self.scene.units()?,
             analysis,
         })

@@ -16,6 +16,7 @@ use crate::error::Error;
 use crate::model::BreakRule;
 use crate::neighbor::bounds;
 use crate::scene::Scene;
+use crate::schedule::Schedule;
 use crate::system::System;
 
 /// A generated deck: the input script and the data file it reads.
@@ -151,16 +152,18 @@ fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
     // prints T = ke = 0. Counting all 3N makes `ke` Σ½mv² for any N.
     line("compute_modify thermo_temp extra/dof 0".into());
     line("thermo_modify norm no format float %.17g".into());
-    line(format!("thermo {}", r.thermo_every));
-    if r.dump_every > 0 {
+    // The run's schedule, as hvi-dem's: LAMMPS's `thermo N` prints step 0, every
+    // multiple of N and the last step; `dump ... N` writes every multiple of N, 0 included.
+    let schedule = Schedule::of(scene);
+    line(format!("thermo {}", schedule.thermo_every));
+    if let Some(every) = schedule.dump_every {
         let forces = if opts.forces { " fx fy fz" } else { "" };
         line(format!(
-            "dump D all custom {} dump.lammpstrj id type x y z vx vy vz{forces}",
-            r.dump_every
+            "dump D all custom {every} dump.lammpstrj id type x y z vx vy vz{forces}"
         ));
         line("dump_modify D sort id format float %.17g".into());
     }
-    line(format!("run {}", scene.steps()));
+    line(format!("run {}", schedule.steps));
     s
 }
 

@@ -13,6 +13,7 @@ use hvi_dem::io::deck::{deck, write_deck, DeckOptions};
 use hvi_dem::io::dump::Frame;
 use hvi_dem::ledger::Ledger;
 use hvi_dem::scene::Scene;
+use hvi_dem::schedule::Schedule;
 use hvi_dem::system::System;
 
 /// The command that sets up LAMMPS for the cross-check, for failure messages.
@@ -371,8 +372,7 @@ pub struct HviRun {
 
 pub fn run_hvi(scene: &Scene) -> HviRun {
     let sys = scene.build().unwrap();
-    let r = &scene.run;
-    let steps = scene.steps();
+    let schedule = Schedule::of(scene);
     let (mut e, potential) = Engine::new(sys, &scene.setup());
     let frame = |e: &Engine| Frame {
         step: e.steps_taken(),
@@ -405,9 +405,8 @@ pub fn run_hvi(scene: &Scene) -> HviRun {
     let mut breaks = Vec::new();
     let mut bond_range = (f64::INFINITY, 0.0);
     range(&e, &mut bond_range);
-    for step in 1..=steps {
-        let tally = step % r.thermo_every == 0 || step == steps;
-        let done = e.step(tally);
+    for step in 1..=schedule.steps {
+        let done = e.step(schedule.thermo_at(step));
         if done.breaks > 0 {
             breaks.push((step, done.breaks));
         }
@@ -417,7 +416,7 @@ pub fn run_hvi(scene: &Scene) -> HviRun {
         if let Some(potential) = done.potential {
             thermo.push(Ledger::of(&e, potential));
         }
-        if r.dump_every > 0 && step % r.dump_every == 0 {
+        if schedule.dump_at(step) {
             frames.push(frame(&e));
             bonds.push((step, bond_set(&e)));
         }
@@ -426,7 +425,7 @@ pub fn run_hvi(scene: &Scene) -> HviRun {
         run: Run {
             origin: format!("hvi-dem {}", scene.name),
             frames,
-            dt: Some(r.dt),
+            dt: Some(scene.run.dt),
         },
         forces0,
         bonds,

@@ -73,3 +73,33 @@ pub fn bond_forces(
     }
     energy
 }
+
+/// [`bond_forces`] with the break check fused in, for the engine's fused path: a bond
+/// with `rsq > cutsq` is not applied but set aside in `deferred` as `(index, rsq)`, in
+/// bond order; every other bond is applied in bond order. One pass over the bonds serves
+/// the break check and the bond stage.
+pub fn bond_forces_deferring(
+    bond: &Bond,
+    bonds: &[BondPair],
+    pos: &[Vector3<f64>],
+    force: &mut [Vector3<f64>],
+    tally: bool,
+    cutsq: f64,
+    deferred: &mut Vec<(u32, f64)>,
+) -> f64 {
+    let mut energy = 0.0;
+    for (k, &b) in bonds.iter().enumerate() {
+        let (d, rsq) = bond_rsq(pos, b);
+        if rsq > cutsq {
+            deferred.push((k as u32, rsq));
+            continue;
+        }
+        let fbond = bond.force_over_r(rsq);
+        force[b.i as usize] += d * fbond;
+        force[b.j as usize] -= d * fbond;
+        if tally {
+            energy += bond.energy(rsq.sqrt());
+        }
+    }
+    energy
+}

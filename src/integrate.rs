@@ -34,13 +34,20 @@
 //!
 //! Energies are tallied on request only, in the same loops, and returned by the step that
 //! tallied them ([`Tally`]).
+//!
+//! **Two kernels, one result.** [`Kernel::Stages`] runs the stage list exactly as written.
+//! [`Kernel::Fused`], the default, fuses the break check into the bond stage so that each
+//! bond's length is computed once per step, and redoes the force stages in the rare step
+//! where an over-stretched bond survives the rule; it gives the same bits, which
+//! `tests/engine.rs` checks on the canonical scenes. [`Setup::kernel`] is the one place the
+//! kernel is chosen.
 
 use std::time::Instant;
 
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use crate::forces::{bond_forces, contact_forces, Potential};
+use crate::forces::{bond_forces, bond_forces_deferring, contact_forces, Potential};
 use crate::model::{bond_rsq, Bond, Breaking, Contact, Material, Nominations};
 use crate::neighbor::NeighborList;
 use crate::system::{BrokenBond, System};
@@ -60,8 +67,19 @@ pub struct StageTimes {
     pub bonds: f64,
 }
 
+/// How the engine carries out a step; both kernels give the same bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Kernel {
+    /// The stage list as written, one pass per stage: the specification.
+    Stages,
+    /// The break check fused into the bond stage (one pass over the bonds instead of
+    /// two), with the force stages redone when an over-stretched bond survives.
+    #[default]
+    Fused,
+}
+
 /// What an engine integrates with, beyond the state: the material, the failure settings,
-/// the time step and the neighbour-list skin.
+/// the time step, the neighbour-list skin and the kernel.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Setup {
     /// ε, σ, m, κ.
@@ -72,6 +90,8 @@ pub struct Setup {
     pub dt: f64,
     /// Neighbour-list skin (σ).
     pub skin: f64,
+    /// Stage list or fused kernel (the same bits; fused is faster).
+    pub kernel: Kernel,
 }
 
 /// Where a resumed run continues: its step, the positions of its last neighbour build
@@ -113,6 +133,7 @@ pub struct Engine {
     bond: Option<Bond>,
     breaking: Option<Breaking>,
     dt: f64,
+    kernel: Kernel,
     step: u64,
     times: StageTimes,
     scratch: BreakScratch,
@@ -151,6 +172,7 @@ impl Engine {
             breaking: setup.breaking.filter(|_| bond.is_some()),
             bond,
             dt: setup.dt,
+            kernel: setup.kernel,
             step: 0,
             times: StageTimes::default(),
             scratch: BreakScratch::default(),
@@ -171,9 +193,17 @@ impl Engine {
         }
     }
 
-    /// One velocity-Verlet step: the stage list of LAMMPS's `Verlet::run`. Energies are
-    /// tallied when `tally`.
+    /// One velocity-Verlet step, by the kernel the setup chose. Energies are tallied when
+    /// `tally`.
     pub fn step(&mut self, tally: bool) -> Tally {
+        match self.kernel {
+            Kernel::Stages => self.step_by_stages(tally),
+            Kernel::Fused => self.step_fused(tally),
+        }
+    }
+
+    /// The step as the stage list of LAMMPS's `Verlet::run`: the specification.
+    fn step_by_stages(&mut self, tally: bool) -> Tally {
         self.initial_integrate();
         self.step += 1;
         let breaks = self.post_integrate();
@@ -186,6 +216,71 @@ impl Engine {
             breaks,
             potential: tally.then_some(Potential { contact, bond }),
         }
+    }
+
+    /// The step with the break check fused into the bond stage. Neither the neighbour
+    /// decision nor the contact stage depends on the bonds, so checking the bonds after
+    /// them changes nothing; see [`Engine::bonds_checking_breaks`] for why the bond forces
+    /// are the stage list's.
+    fn step_fused(&mut self, tally: bool) -> Tally {
+        self.initial_integrate();
+        self.step += 1;
+        self.neighbor_decide();
+        self.force_clear();
+        let contact = self.contact(tally);
+        let (bond, breaks) = self.bonds_checking_breaks(tally);
+        self.final_integrate();
+        Tally {
+            breaks,
+            potential: tally.then_some(Potential { contact, bond }),
+        }
+    }
+
+    /// Stages 2 and 6 in one pass over the bonds: a bond over r_cut is set aside, every
+    /// other one applied in bond order; then the rule picks which of those set aside break,
+    /// and they are removed and booked as in [`Engine::post_integrate`]. When every
+    /// candidate breaks, the forces are the stage list's: the same bonds were applied in
+    /// the same order. When one survives, its force belongs at its place in the list, so
+    /// the force clear, contact and bond stages are redone on the new bond list (a few
+    /// steps in a hundred, during fragmentation). Returns the bond energy and the breaks.
+    fn bonds_checking_breaks(&mut self, tally: bool) -> (f64, usize) {
+        let (Some(breaking), Some(bond)) = (self.breaking, self.bond) else {
+            return (self.bonds(tally), 0);
+        };
+        let clock = Instant::now();
+        let (s, scratch) = (&mut self.sys, &mut self.scratch);
+        scratch.candidates.clear();
+        let cutsq = breaking.r_cut * breaking.r_cut;
+        let energy = bond_forces_deferring(
+            &bond,
+            &s.bonds,
+            &s.pos,
+            &mut s.force,
+            tally,
+            cutsq,
+            &mut scratch.candidates,
+        );
+        self.times.bonds += clock.elapsed().as_secs_f64();
+        if scratch.candidates.is_empty() {
+            return (energy, 0);
+        }
+        let clock = Instant::now();
+        breaking.rule.select(
+            &s.bonds,
+            &scratch.candidates,
+            s.pos.len(),
+            &mut scratch.nominations,
+            &mut scratch.breaking_now,
+        );
+        let survivors = scratch.candidates.len() > scratch.breaking_now.len();
+        let breaks = self.remove_broken(&bond);
+        self.times.breaking += clock.elapsed().as_secs_f64();
+        if !survivors {
+            return (energy, breaks);
+        }
+        self.force_clear();
+        self.contact(tally);
+        (self.bonds(tally), breaks)
     }
 
     /// Stage 1: half kick `v += ½ dt F/m`, then drift `x += dt v`, particle by particle.

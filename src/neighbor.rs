@@ -70,23 +70,20 @@ impl NeighborList {
         self.list.len()
     }
 
-    /// True when particle `i`, now at `x`, has moved more than `skin / 2` since the last
-    /// build (or there was none), so the list must be rebuilt.
-    #[inline]
-    pub fn moved_too_far(&self, i: usize, x: &Vector3<f64>) -> bool {
-        self.at_build
-            .get(i)
-            .is_none_or(|x0| (x - x0).norm_squared() > 0.25 * self.skin * self.skin)
-    }
-
     /// True when some particle of `pos` has moved more than `skin / 2` since the last
-    /// build (or there was none): the neighbour decision.
+    /// build (or there was none): the neighbour decision. Every particle is tested, with
+    /// no early exit, so the loop runs branch-free.
     pub fn needs_rebuild(&self, pos: &[Vector3<f64>]) -> bool {
-        pos.len() != self.at_build.len()
-            || pos
-                .iter()
-                .enumerate()
-                .any(|(i, x)| self.moved_too_far(i, x))
+        let limit = 0.25 * self.skin * self.skin;
+        if pos.len() != self.at_build.len() {
+            return true;
+        }
+        let mut moved = false;
+        for (x, x0) in pos.iter().zip(&self.at_build) {
+            let (dx, dy, dz) = (x.x - x0.x, x.y - x0.y, x.z - x0.z);
+            moved |= dx * dx + dy * dy + dz * dz > limit;
+        }
+        moved
     }
 
     /// Rebuild from `pos` in O(N). Particles are binned into cubic cells at least
@@ -96,7 +93,6 @@ impl NeighborList {
     /// particles after it in its own cell and those in the 13 forward neighbour cells, so
     /// each pair is found once. The result is a pure function of `pos`.
     pub fn build(&mut self, pos: &[Vector3<f64>]) {
-        let n = pos.len();
         self.builds += 1;
         self.at_build.clear();
         self.at_build.extend_from_slice(pos);
@@ -105,30 +101,20 @@ impl NeighborList {
         self.start.push(0);
         self.by_cell.clear();
         self.slot_of.clear();
-        if n == 0 {
+        if pos.is_empty() {
             return;
         }
-        let (lo, hi) = bounds(pos);
-        let extent = hi - lo;
-        let volume = (extent.x + self.radius) * (extent.y + self.radius) * (extent.z + self.radius);
-        let size = self.radius.max((volume / (2.0 * n as f64)).cbrt());
-        // At most 2N + 1 cells along an axis: positions that have run off to huge or
-        // non-finite values (a blow-up, reported by the run) land in the edge cells
-        // instead of overflowing the cell count.
-        let dims = extent.map(|e| (e / size).floor().clamp(0.0, 2.0 * n as f64) as usize + 1);
-        let ncell = dims.x * dims.y * dims.z;
-        let cell_index = |x: &Vector3<f64>| {
-            let c = ((x - lo) / size).map(|v| v as usize);
-            let c = Vector3::new(
-                c.x.min(dims.x - 1),
-                c.y.min(dims.y - 1),
-                c.z.min(dims.z - 1),
-            );
-            ((c.z * dims.y + c.y) * dims.x + c.x) as u32
-        };
-        // Counting sort of particles by cell.
+        let grid = Grid::of(pos, self.radius);
+        self.bin(pos, &grid);
+        self.pair_cells(&grid);
+    }
+
+    /// Counting sort of the particles by cell: `by_cell`, `slot_of`, `cell_start` and the
+    /// positions in cell order, `binned`.
+    fn bin(&mut self, pos: &[Vector3<f64>], grid: &Grid) {
+        let (n, ncell) = (pos.len(), grid.cells());
         self.cell_of.clear();
-        self.cell_of.extend(pos.iter().map(cell_index));
+        self.cell_of.extend(pos.iter().map(|x| grid.cell_of(x)));
         self.cell_start.clear();
         self.cell_start.resize(ncell + 1, 0);
         for &c in &self.cell_of {
@@ -153,31 +139,22 @@ impl NeighborList {
             self.cell_start[c] = self.cell_start[c - 1];
         }
         self.cell_start[0] = 0;
+    }
+
+    /// The rows, cell by cell in cell order: each particle with the later particles of
+    /// its own cell, then those of the 13 forward cells in [`forward_cells`] order.
+    fn pair_cells(&mut self, grid: &Grid) {
         let rsq_max = self.radius * self.radius;
-        let mut ranges = Vec::with_capacity(13);
-        for c in 0..ncell {
+        let offsets = forward_cells();
+        let mut ranges = Vec::with_capacity(offsets.len());
+        for c in 0..grid.cells() {
             let (first, end) = (self.cell_start[c] as usize, self.cell_start[c + 1] as usize);
             if first == end {
                 continue;
             }
-            let (cx, cy, cz) = (
-                (c % dims.x) as isize,
-                ((c / dims.x) % dims.y) as isize,
-                (c / (dims.x * dims.y)) as isize,
-            );
             ranges.clear();
             let mut span = 0;
-            for (dz, dy, dx) in forward_cells() {
-                let (x, y, z) = (cx + dx, cy + dy, cz + dz);
-                if x < 0
-                    || y < 0
-                    || x >= dims.x as isize
-                    || y >= dims.y as isize
-                    || z >= dims.z as isize
-                {
-                    continue;
-                }
-                let cell = (z as usize * dims.y + y as usize) * dims.x + x as usize;
+            for cell in offsets.iter().filter_map(|&o| grid.offset(c, o)) {
                 let (a, b) = (
                     self.cell_start[cell] as usize,
                     self.cell_start[cell + 1] as usize,
@@ -206,12 +183,73 @@ impl NeighborList {
     }
 }
 
-/// The 13 neighbour-cell offsets `(dz, dy, dx)` lexicographically after `(0, 0, 0)`: with
-/// the own cell, each pair of cells is visited once.
-fn forward_cells() -> impl Iterator<Item = (isize, isize, isize)> {
-    (0..=1)
-        .flat_map(|dz| (-1..=1).flat_map(move |dy| (-1..=1).map(move |dx| (dz, dy, dx))))
-        .filter(|&o| o > (0, 0, 0))
+/// The cell grid of one build: origin, cell size and cells per axis.
+struct Grid {
+    lo: Vector3<f64>,
+    size: f64,
+    dims: Vector3<usize>,
+}
+
+impl Grid {
+    /// Cubic cells at least `radius` wide over the bounding box of `pos`, wider when the
+    /// particles are spread thin so that cells never outnumber 2N. At most 2N + 1 cells
+    /// along an axis: positions that have run off to huge or non-finite values (a blow-up,
+    /// reported by the run) land in the edge cells instead of overflowing the count.
+    fn of(pos: &[Vector3<f64>], radius: f64) -> Grid {
+        let n = pos.len() as f64;
+        let (lo, hi) = bounds(pos);
+        let extent = hi - lo;
+        let volume = (extent.x + radius) * (extent.y + radius) * (extent.z + radius);
+        let size = radius.max((volume / (2.0 * n)).cbrt());
+        let dims = extent.map(|e| (e / size).floor().clamp(0.0, 2.0 * n) as usize + 1);
+        Grid { lo, size, dims }
+    }
+
+    fn cells(&self) -> usize {
+        self.dims.x * self.dims.y * self.dims.z
+    }
+
+    /// Index of the cell holding `x`, `(z · ny + y) · nx + x`.
+    fn cell_of(&self, x: &Vector3<f64>) -> u32 {
+        let c = ((x - self.lo) / self.size).map(|v| v as usize);
+        let d = &self.dims;
+        let c = Vector3::new(c.x.min(d.x - 1), c.y.min(d.y - 1), c.z.min(d.z - 1));
+        ((c.z * d.y + c.y) * d.x + c.x) as u32
+    }
+
+    /// The cell at offset `(dz, dy, dx)` from cell `c`, if inside the grid.
+    fn offset(&self, c: usize, (dz, dy, dx): (isize, isize, isize)) -> Option<usize> {
+        let d = &self.dims;
+        let (x, y, z) = (
+            (c % d.x) as isize + dx,
+            ((c / d.x) % d.y) as isize + dy,
+            (c / (d.x * d.y)) as isize + dz,
+        );
+        let inside = x >= 0
+            && y >= 0
+            && x < d.x as isize
+            && y < d.y as isize
+            && z < d.z as isize;
+        inside.then(|| (z as usize * d.y + y as usize) * d.x + x as usize)
+    }
+}
+
+/// The 13 neighbour-cell offsets `(dz, dy, dx)` lexicographically after `(0, 0, 0)`, in
+/// that order: with the own cell, each pair of cells is visited once.
+fn forward_cells() -> [(isize, isize, isize); 13] {
+    let mut out = [(0, 0, 0); 13];
+    let mut k = 0;
+    for dz in 0..=1 {
+        for dy in -1..=1 {
+            for dx in -1..=1 {
+                if (dz, dy, dx) > (0, 0, 0) {
+                    out[k] = (dz, dy, dx);
+                    k += 1;
+                }
+            }
+        }
+    }
+    out
 }
 
 /// Axis-aligned bounding box of `pos`.
@@ -256,8 +294,12 @@ mod tests {
             }
         }
         assert_eq!(brute, nl.pair_count());
-        assert!(!nl.moved_too_far(17, &pos[17]));
-        assert!(nl.moved_too_far(17, &(pos[17] + Vector3::new(0.151, 0.0, 0.0))));
-        assert!(!nl.moved_too_far(17, &(pos[17] + Vector3::new(0.149, 0.0, 0.0))));
+        assert!(!nl.needs_rebuild(&pos));
+        let mut moved = pos.clone();
+        moved[17].x += 0.149;
+        assert!(!nl.needs_rebuild(&moved));
+        moved[17].x += 0.002;
+        assert!(nl.needs_rebuild(&moved));
+        assert!(nl.needs_rebuild(&pos[1..]));
     }
 }

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::build::{seed_velocities, Shape, Sites};
 use crate::error::Error;
-use crate::integrate::Setup;
+use crate::integrate::{Kernel, Setup};
 use crate::io::lammps_data::read_data;
 use crate::model::{BondPair, Breaking, Material};
 use crate::neighbor::NeighborList;
@@ -267,6 +267,7 @@ impl Scene {
             breaking: self.breaking,
             dt: self.run.dt,
             skin: self.run.skin,
+            kernel: Kernel::default(),
         }
     }
 

@@ -2,7 +2,7 @@
 //! both branches of the pair potential, and the energy a breaking bond carries off.
 
 use hvi_dem::build::Shape;
-use hvi_dem::integrate::{Engine, Setup};
+use hvi_dem::integrate::{Engine, Kernel, Setup};
 use hvi_dem::ledger::Ledger;
 use hvi_dem::model::{BreakRule, Breaking, Material};
 use hvi_dem::scene::{Body, RunSpec, Scene};
@@ -54,6 +54,7 @@ fn pair_engine(
         breaking,
         dt,
         skin: 0.3,
+        kernel: Kernel::Stages,
     };
     Engine::new(sys, &setup)
 }

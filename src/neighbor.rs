@@ -225,11 +225,7 @@ impl Grid {
             ((c / d.x) % d.y) as isize + dy,
             (c / (d.x * d.y)) as isize + dz,
         );
-        let inside = x >= 0
-            && y >= 0
-            && x < d.x as isize
-            && y < d.y as isize
-            && z < d.z as isize;
+        let inside = x >= 0 && y >= 0 && x < d.x as isize && y < d.y as isize && z < d.z as isize;
         inside.then(|| (z as usize * d.y + y as usize) * d.x + x as usize)
     }
 }

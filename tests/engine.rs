@@ -122,3 +122,77 @@ fn without_breaking_the_ledger_is_second_order() {
         "observed order {order} from {errs:?}"
     );
 }
+
+/// The fused kernel gives the stage list's bits: at every step the same breaks and
+/// energies, every 25 steps and at the end the same positions, velocities, forces, bond
+/// list and broken bonds. Run on the canonical cross-check scenes, the restart scenes
+/// (one of which has an over-stretched bond surviving step 1, so the fused kernel's redo
+/// is exercised) and the first 1000 steps of the default impact.
+#[test]
+fn the_fused_kernel_gives_the_stage_lists_bits() {
+    use hvi_dem::integrate::{Kernel, Setup};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut scenes: Vec<(String, Scene)> = [
+        "block6",
+        "bond-break",
+        "bonded-pair",
+        "chain3",
+        "headon",
+        "impact",
+    ]
+    .iter()
+    .map(|n| {
+        let p = root.join("lammps-inputs").join(n).join("scene.toml");
+        (n.to_string(), Scene::load(&p).unwrap())
+    })
+    .collect();
+    for n in ["small_impact", "restart_impact", "star_survivor"] {
+        let p = root.join("tests/scenes/good").join(format!("{n}.toml"));
+        scenes.push((n.to_string(), Scene::load(&p).unwrap()));
+    }
+    let mut default = Scene::default_scene();
+    default.run.steps = Some(1000);
+    scenes.push(("default".into(), default));
+    let mut redone = 0;
+    for (name, scene) in &scenes {
+        let sys = scene.build().unwrap();
+        let start = |kernel| {
+            let setup = Setup {
+                kernel,
+                ..scene.setup()
+            };
+            Engine::new(sys.clone(), &setup)
+        };
+        let ((mut a, pa), (mut b, pb)) = (start(Kernel::Stages), start(Kernel::Fused));
+        assert_eq!(pa, pb, "{name}: step-0 energies");
+        let bits = |e: &Engine| {
+            let s = e.sys();
+            let v = |x: &[nalgebra::Vector3<f64>]| -> Vec<u64> {
+                x.iter()
+                    .flat_map(|p| p.iter().map(|c| c.to_bits()))
+                    .collect()
+            };
+            (
+                v(&s.pos),
+                v(&s.vel),
+                v(&s.force),
+                s.bonds.clone(),
+                s.broken.clone(),
+            )
+        };
+        let cutsq = scene.breaking.map_or(f64::INFINITY, |b| b.r_cut * b.r_cut);
+        for step in 1..=scene.steps() {
+            let (ta, tb) = (a.step(true), b.step(true));
+            assert_eq!(ta, tb, "{name}: step {step}");
+            if step % 25 == 0 || step == scene.steps() {
+                assert!(bits(&a) == bits(&b), "{name}: state differs at step {step}");
+            }
+            let s = a.sys();
+            redone +=
+                usize::from(s.bonds.iter().any(|bd| {
+                    (s.pos[bd.i as usize] - s.pos[bd.j as usize]).norm_squared() > cutsq
+                }));
+        }
+    }
+    assert!(redone > 0, "no step had a surviving over-stretched bond");
+}

@@ -69,41 +69,83 @@ fn breaking(root: &std::path::Path) {
     let rows = convergence::breaking_sweep(&scene, &dts, 2.0);
     let mut out = String::new();
     writeln!(out, "# hvi-dem ledger with breaking: verification/work-precision/impact.toml (2712 particles), horizon 2 tau").unwrap();
-    writeln!(out, "# ledger_change = E(T) - E(0); defect = sum over breaks of 1/2 kappa (r_n - r_eq) |r_n - r_(n-1)|; residual = ledger_change - defect (energies in epsilon)").unwrap();
+    writeln!(out, "# ledger_change = E(T) - E(0); defect = the engine's booked breaking defect (thermo column defect), sum over breaks of 1/2 kappa (r_n - r_eq) |r_n - r_(n-1)|; test_defect = the same sum computed by the test from the positions before each step; residual = ledger_change - defect, the change of total - defect (energies in epsilon)").unwrap();
     writeln!(
         out,
-        "dt\tbreaks\tledger_change\trelative_change\tdefect\tresidual\texplained_by_defect"
+        "dt\tbreaks\tledger_change\trelative_change\tdefect\ttest_defect\tresidual\trelative_residual\texplained_by_defect"
     )
     .unwrap();
     for r in &rows {
-        let residual = r.ledger_change - r.defect;
+        let residual = r.ledger_change - r.booked_defect;
         writeln!(
             out,
-            "{:e}\t{}\t{:.6e}\t{:.6e}\t{:.6e}\t{:.6e}\t{:.4}",
+            "{:e}\t{}\t{:.6e}\t{:.6e}\t{:.6e}\t{:.6e}\t{:.6e}\t{:.6e}\t{:.4}",
             r.dt,
             r.breaks,
             r.ledger_change,
             r.ledger_change / r.e0,
+            r.booked_defect,
             r.defect,
             residual,
-            r.defect / r.ledger_change
+            residual / r.e0,
+            r.booked_defect / r.ledger_change
         )
         .unwrap();
     }
     let change: Vec<f64> = rows.iter().map(|r| r.ledger_change.abs()).collect();
     let residual: Vec<f64> = rows
         .iter()
-        .map(|r| (r.ledger_change - r.defect).abs())
+        .map(|r| (r.ledger_change - r.booked_defect).abs())
         .collect();
     writeln!(
         out,
-        "# fitted order: ledger change {:.3}, residual {:.3}",
+        "# fitted order (least squares, all rows): ledger change {:.3}, residual (total - defect) {:.3}",
         convergence::order(&dts, &change),
         convergence::order(&dts, &residual)
     )
     .unwrap();
     let path = root.join("verification/convergence/breaking.tsv");
     std::fs::write(&path, &out).expect("write the breaking table");
+    let mut md = String::from(
+        "| dt | breaks | relative ledger change | relative change of total − defect | defect / change |\n|---|---|---|---|---|\n",
+    );
+    for r in &rows {
+        let residual = r.ledger_change - r.booked_defect;
+        writeln!(
+            md,
+            "| {} | {} | {:.3e} | {:.3e} | {:.4} |",
+            r.dt,
+            r.breaks,
+            r.ledger_change / r.e0,
+            residual / r.e0,
+            r.booked_defect / r.ledger_change
+        )
+        .unwrap();
+    }
+    writeln!(
+        md,
+        "\nFitted order (least squares): ledger change {:.3}, total − defect {:.3}.",
+        convergence::order(&dts, &change),
+        convergence::order(&dts, &residual)
+    )
+    .unwrap();
+    replace_block(&root.join("docs/model.md"), "breaking-table", &md);
     print!("{out}");
     println!("written to {}", path.display());
+}
+
+/// Replace the text between `<!-- NAME: ... -->` and `<!-- /NAME -->` in `path` by `body`.
+fn replace_block(path: &std::path::Path, name: &str, body: &str) {
+    let text = std::fs::read_to_string(path).expect("read the document");
+    let open = text
+        .find(&format!("<!-- {name}:"))
+        .expect("the document has the block");
+    let start = open + text[open..].find("-->").expect("the block opens") + 3;
+    let end = text[start..]
+        .find(&format!("<!-- /{name} -->"))
+        .expect("the block closes")
+        + start;
+    let updated = format!("{}\n{}{}", &text[..start], body, &text[end..]);
+    std::fs::write(path, updated).expect("write the document");
+    println!("updated the {name} block of {}", path.display());
 }

@@ -9,10 +9,13 @@
 //!   `r > r_eq`, else 0 — one-sided, cohesion only ([`model::Bond`]).
 //!
 //! A bond stretched beyond `r_cut` breaks for good ([`model::BreakRule`]); the pair keeps
-//! its contact term. Velocity Verlet, no damping, in LAMMPS's stage order
-//! ([`integrate::Engine::step`]). The energy ledger ([`ledger::Ledger`]) counts kinetic,
-//! contact and bond energy plus the energy each bond carried off when it broke; its total
-//! is conserved to the integrator's O(dt²).
+//! its contact term. Velocity Verlet, no damping, written as LAMMPS's stage list
+//! ([`integrate`]: the stages, and the order in which each force is summed, a contract
+//! for ports). The energy ledger ([`ledger::Ledger`]) counts kinetic, contact and bond
+//! energy plus the energy each bond carried off when it broke. Without breaking its total
+//! is conserved to the integrator's O(dt²); each break adds a first-order error, the
+//! breaking defect, which the ledger books on its own so that total − defect is
+//! conserved to O(dt²).
 //!
 //! Units are reduced (σ, ε, m, τ = σ·sqrt(m/ε)). Data flows one way:
 //! scene → build → state → step (repeat) → ledger / analysis → output.

@@ -25,51 +25,45 @@ fn position_and_energy_errors_are_second_order() {
 }
 
 /// With breaking the ledger error is first order: each break loses the second half kick
-/// of its bond force (the breaking defect, `systems::break_defect`). The defect explains
-/// most of the change, and what remains is second order.
+/// of its bond force (the breaking defect). The engine books that defect (the ledger's
+/// `defect`); it equals the test's own sum (`systems::break_defect`), explains the change,
+/// and `total − defect` is second order: fitted order 2 ± 0.15 on the canonical impact
+/// (verification/work-precision/impact.toml, 2 τ; the table is
+/// verification/convergence/breaking.tsv, `cargo run --release --example convergence`).
 #[test]
-fn breaking_ledger_error_is_first_order_and_the_defect_explains_it() {
-    let scene = hvi_dem::scene::Scene::from_toml(
-        r#"
-name = "small-impact"
-seed = 3
-breaking = { r_cut = 1.5, rule = "lammps" }
-run = { dt = 0.002, steps = 1 }
-[[body]]
-name = "plate"
-shape = { kind = "block", nx = 10, ny = 10, nz = 3 }
-temperature = 0.0001
-[[body]]
-name = "block"
-shape = { kind = "block", nx = 4, ny = 4, nz = 4 }
-center = [0.0, 0.0, 4.0]
-velocity = [0.0, 0.0, -8.6]
-temperature = 0.0001
-"#,
-        "small impact",
-    )
-    .unwrap();
-    let dts = [0.002, 0.001, 0.0005];
-    let rows = systems::convergence::breaking_sweep(&scene, &dts, 1.0);
+fn breaking_ledger_error_is_first_order_and_total_less_defect_second_order() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scene =
+        hvi_dem::scene::Scene::load(&root.join("verification/work-precision/impact.toml")).unwrap();
+    let dts = [0.004, 0.002, 0.001, 0.0005];
+    let rows = systems::convergence::breaking_sweep(&scene, &dts, 2.0);
     let change: Vec<f64> = rows.iter().map(|r| r.ledger_change).collect();
     let residual: Vec<f64> = rows
         .iter()
-        .map(|r| (r.ledger_change - r.defect).abs())
+        .map(|r| (r.ledger_change - r.booked_defect).abs())
         .collect();
     let (co, ro) = (order(&dts, &change), order(&dts, &residual));
-    eprintln!("{rows:#?}\nfitted order: ledger change {co:.3}, residual {ro:.3}");
+    eprintln!("{rows:#?}\nfitted order: ledger change {co:.3}, total − defect {ro:.3}");
     assert!(
-        rows.iter().all(|r| r.breaks > 20 && r.ledger_change > 0.0),
+        rows.iter().all(|r| r.breaks > 500 && r.ledger_change > 0.0),
         "{rows:?}"
     );
     assert!(
         rows.iter()
-            .all(|r| (r.defect / r.ledger_change - 1.0).abs() < 0.2),
+            .all(|r| (r.booked_defect - r.defect).abs() <= 1e-9 * r.defect),
+        "booked and independent defects differ: {rows:?}"
+    );
+    assert!(
+        rows.iter()
+            .all(|r| (r.booked_defect / r.ledger_change - 1.0).abs() < 0.05),
         "{rows:?}"
     );
     assert!(
         (co - 1.0).abs() < 0.15,
         "ledger change order {co:.3}: {rows:?}"
     );
-    assert!(ro > 1.6, "residual order {ro:.3}: {rows:?}");
+    assert!(
+        (ro - 2.0).abs() < 0.15,
+        "total − defect order {ro:.3}: {rows:?}"
+    );
 }

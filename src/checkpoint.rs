@@ -208,96 +208,32 @@ impl Checkpoint<'_> {
     /// Read a checkpoint back; the error says what is wrong with it (not a checkpoint,
     /// another version, truncated, corrupt).
     pub fn from_bytes(bytes: &[u8]) -> Result<Checkpoint<'static>, String> {
-        if bytes.len() < 8 || &bytes[..8] != MAGIC {
-            return Err("not a checkpoint (no HVIDEMCK header)".into());
-        }
-        if bytes.len() < HEADER {
-            return Err(format!(
-                "truncated: {} bytes, shorter than its header",
-                bytes.len()
-            ));
-        }
-        let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
-        if version != VERSION {
-            return Err(format!(
-                "format version {version}; this build reads version {VERSION} only"
-            ));
-        }
-        let len = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
-        let want = (HEADER as u64).saturating_add(len).saturating_add(8);
-        if (bytes.len() as u64) < want {
-            return Err(format!(
-                "truncated: {} bytes of the {want} its header announces",
-                bytes.len()
-            ));
-        }
-        if (bytes.len() as u64) > want {
-            return Err(format!(
-                "{} bytes, more than the {want} its header announces",
-                bytes.len()
-            ));
-        }
-        let end = bytes.len() - 8;
-        let sum = u64::from_le_bytes(bytes[end..].try_into().expect("8 bytes"));
-        if fnv1a(&bytes[..end]) != sum {
-            return Err("checksum mismatch: the file is corrupt".into());
-        }
         let mut r = Reader {
-            b: &bytes[HEADER..end],
+            b: payload_of(bytes)?,
         };
-        let scene_len = r.count(1)?;
-        let scene = String::from_utf8(r.take(scene_len)?.to_vec())
-            .map_err(|_| "scene text is not UTF-8".to_string())?;
-        let step = r.u64()?;
-        let bonds_initial = r.u64()?;
-        let builds = r.u64()?;
-        let max_err = r.f64()?;
-        let wall_seconds = r.f64()?;
-        let thermo_len = r.u64()?;
-        let dump_len = r.u64()?;
-        let first = r.ledger()?;
-        let last = r.ledger()?;
-        let pos = r.vecs()?;
-        let vel = r.vecs()?;
-        let force = r.vecs()?;
-        let at_build = r.vecs()?;
-        let nb = r.count(8)?;
-        let mut bonds = Vec::with_capacity(nb);
-        for _ in 0..nb {
-            bonds.push(BondPair {
-                i: r.u32()?,
-                j: r.u32()?,
-            });
-        }
-        let nk = r.count(40)?;
-        let mut broken = Vec::with_capacity(nk);
-        for _ in 0..nk {
-            broken.push(BrokenBond {
-                bond: BondPair {
-                    i: r.u32()?,
-                    j: r.u32()?,
-                },
-                step: r.u64()?,
-                length: r.f64()?,
-                energy: r.f64()?,
-                defect: r.f64()?,
-            });
-        }
+        let ck = r.checkpoint()?;
         if !r.b.is_empty() {
             return Err(format!("{} stray bytes after the state", r.b.len()));
         }
-        let n = pos.len();
-        if vel.len() != n || force.len() != n || at_build.len() != n {
+        ck.consistent()?;
+        Ok(ck)
+    }
+
+    /// The arrays agree in length and every bond names a particle that exists.
+    fn consistent(&self) -> Result<(), String> {
+        let n = self.pos.len();
+        if self.vel.len() != n || self.force.len() != n || self.at_build.len() != n {
             return Err(format!(
                 "inconsistent: {n} positions but {} velocities, {} forces, {} build positions",
-                vel.len(),
-                force.len(),
-                at_build.len()
+                self.vel.len(),
+                self.force.len(),
+                self.at_build.len()
             ));
         }
-        if let Some(b) = bonds
+        if let Some(b) = self
+            .bonds
             .iter()
-            .chain(broken.iter().map(|b| &b.bond))
+            .chain(self.broken.iter().map(|b| &b.bond))
             .find(|b| b.i as usize >= n || b.j as usize >= n)
         {
             return Err(format!(
@@ -305,25 +241,47 @@ impl Checkpoint<'_> {
                 b.i, b.j
             ));
         }
-        Ok(Checkpoint {
-            scene,
-            step,
-            bonds_initial,
-            builds,
-            max_err,
-            wall_seconds,
-            thermo_len,
-            dump_len,
-            first,
-            last,
-            pos: pos.into(),
-            vel: vel.into(),
-            force: force.into(),
-            at_build: at_build.into(),
-            bonds: bonds.into(),
-            broken: broken.into(),
-        })
+        Ok(())
     }
+}
+
+/// The payload of a checkpoint file, once its magic, version, length and checksum hold.
+fn payload_of(bytes: &[u8]) -> Result<&[u8], String> {
+    if bytes.len() < 8 || &bytes[..8] != MAGIC {
+        return Err("not a checkpoint (no HVIDEMCK header)".into());
+    }
+    if bytes.len() < HEADER {
+        return Err(format!(
+            "truncated: {} bytes, shorter than its header",
+            bytes.len()
+        ));
+    }
+    let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+    if version != VERSION {
+        return Err(format!(
+            "format version {version}; this build reads version {VERSION} only"
+        ));
+    }
+    let len = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
+    let want = (HEADER as u64).saturating_add(len).saturating_add(8);
+    if (bytes.len() as u64) < want {
+        return Err(format!(
+            "truncated: {} bytes of the {want} its header announces",
+            bytes.len()
+        ));
+    }
+    if (bytes.len() as u64) > want {
+        return Err(format!(
+            "{} bytes, more than the {want} its header announces",
+            bytes.len()
+        ));
+    }
+    let end = bytes.len() - 8;
+    let sum = u64::from_le_bytes(bytes[end..].try_into().expect("8 bytes"));
+    if fnv1a(&bytes[..end]) != sum {
+        return Err("checksum mismatch: the file is corrupt".into());
+    }
+    Ok(&bytes[HEADER..end])
 }
 
 /// A bounds-checked little-endian reader: every read past the end is an error.
@@ -366,6 +324,66 @@ impl<'a> Reader<'a> {
         }
         Ok(v)
     }
+    /// Every field of the payload, in the order [`Checkpoint::write_to`] writes them.
+    fn checkpoint(&mut self) -> Result<Checkpoint<'static>, String> {
+        let scene_len = self.count(1)?;
+        let scene = String::from_utf8(self.take(scene_len)?.to_vec())
+            .map_err(|_| "scene text is not UTF-8".to_string())?;
+        let step = self.u64()?;
+        let bonds_initial = self.u64()?;
+        let builds = self.u64()?;
+        let max_err = self.f64()?;
+        let wall_seconds = self.f64()?;
+        let thermo_len = self.u64()?;
+        let dump_len = self.u64()?;
+        let first = self.ledger()?;
+        let last = self.ledger()?;
+        let pos = self.vecs()?;
+        let vel = self.vecs()?;
+        let force = self.vecs()?;
+        let at_build = self.vecs()?;
+        let nb = self.count(8)?;
+        let mut bonds = Vec::with_capacity(nb);
+        for _ in 0..nb {
+            bonds.push(BondPair {
+                i: self.u32()?,
+                j: self.u32()?,
+            });
+        }
+        let nk = self.count(40)?;
+        let mut broken = Vec::with_capacity(nk);
+        for _ in 0..nk {
+            broken.push(BrokenBond {
+                bond: BondPair {
+                    i: self.u32()?,
+                    j: self.u32()?,
+                },
+                step: self.u64()?,
+                length: self.f64()?,
+                energy: self.f64()?,
+                defect: self.f64()?,
+            });
+        }
+        Ok(Checkpoint {
+            scene,
+            step,
+            bonds_initial,
+            builds,
+            max_err,
+            wall_seconds,
+            thermo_len,
+            dump_len,
+            first,
+            last,
+            pos: pos.into(),
+            vel: vel.into(),
+            force: force.into(),
+            at_build: at_build.into(),
+            bonds: bonds.into(),
+            broken: broken.into(),
+        })
+    }
+
     fn ledger(&mut self) -> Result<Ledger, String> {
         Ok(Ledger {
             step: self.u64()?,

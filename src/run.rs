@@ -162,60 +162,11 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
 pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
     let started = Instant::now();
     let (staging, out) = locate(dir)?;
-    let (path, ck) = checkpoint::latest(&staging)?;
-    // Temporaries a killed run left half-written are of no use.
-    for d in [staging.clone(), checkpoint::folder(&staging)] {
-        for e in fs::read_dir(&d).into_iter().flatten().flatten() {
-            let name = e.file_name().to_string_lossy().into_owned();
-            if name.starts_with('.') && name.ends_with(".tmp") && e.path().is_file() {
-                let _ = fs::remove_file(e.path());
-            }
-        }
-    }
-    for newer in checkpoint::list(&staging).into_iter().filter(|p| p > &path) {
-        let mut refused = newer.clone().into_os_string();
-        refused.push(".refused");
-        fs::rename(&newer, &refused).map_err(|e| Error::io(&newer, e))?;
-    }
+    let (path, mut ck) = checkpoint::latest(&staging)?;
+    tidy(&staging, &path)?;
     let shown = path.display().to_string();
     let scene = Scene::from_toml(&ck.scene, &shown)?;
-    let mut sys = scene.build()?;
-    let stab = stability(
-        &scene.material,
-        effective_relative_speed(&scene.material, &sys),
-    );
-    if sys.len() != ck.pos.len() || ck.step > scene.steps() {
-        return Err(Error::Input(format!(
-            "{shown}: holds {} particles at step {}, but its scene builds {} particles and runs {} steps; the checkpoint does not belong to this scene",
-            ck.pos.len(),
-            ck.step,
-            sys.len(),
-            scene.steps()
-        )));
-    }
-    sys.pos = ck.pos.into_owned();
-    sys.vel = ck.vel.into_owned();
-    sys.bonds = ck.bonds.into_owned();
-    sys.broken = ck.broken.into_owned();
-    let (engine, _) = Engine::resume(
-        sys,
-        &scene.setup(),
-        Resume {
-            step: ck.step,
-            at_build: &ck.at_build,
-            builds: ck.builds,
-        },
-    );
-    let same = |a: &Vector3<f64>, b: &Vector3<f64>| {
-        a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
-    };
-    if let Some(i) = (0..ck.force.len()).find(|&i| !same(&engine.sys().force[i], &ck.force[i])) {
-        return Err(Error::Run(format!(
-            "{shown}: the force on particle {} recomputed at step {} differs from the saved one; this build cannot continue the run bit-identically",
-            i + 1,
-            ck.step
-        )));
-    }
+    let (engine, stab) = restore(&scene, &mut ck, &shown)?;
     let schedule = Schedule::of(&scene);
     let files = Files {
         thermo: Stream::resume(&staging.join("thermo.tsv"), ck.thermo_len)?,
@@ -245,6 +196,75 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
         opts,
     };
     job.drive(engine, progress, files, started)
+}
+
+/// Before resuming from checkpoint `path` of `staging`: remove the temporaries a killed
+/// run left half-written, and set every newer (unreadable) checkpoint aside as
+/// `*.refused`.
+fn tidy(staging: &Path, path: &Path) -> Result<(), Error> {
+    for d in [staging.to_path_buf(), checkpoint::folder(staging)] {
+        for e in fs::read_dir(&d).into_iter().flatten().flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') && name.ends_with(".tmp") && e.path().is_file() {
+                let _ = fs::remove_file(e.path());
+            }
+        }
+    }
+    for newer in checkpoint::list(staging)
+        .into_iter()
+        .filter(|p| p.as_path() > path)
+    {
+        let mut refused = newer.clone().into_os_string();
+        refused.push(".refused");
+        fs::rename(&newer, &refused).map_err(|e| Error::io(&newer, e))?;
+    }
+    Ok(())
+}
+
+/// The engine of `scene` continued from `ck` (named `shown` in errors), and its stability
+/// numbers. Refused when the checkpoint does not fit the scene, or when the forces
+/// recomputed at its positions differ in any bit from the saved ones (the run could not
+/// continue bit-identically).
+fn restore(scene: &Scene, ck: &mut Checkpoint, shown: &str) -> Result<(Engine, Stability), Error> {
+    let mut sys = scene.build()?;
+    let stab = stability(
+        &scene.material,
+        effective_relative_speed(&scene.material, &sys),
+    );
+    if sys.len() != ck.pos.len() || ck.step > scene.steps() {
+        return Err(Error::Input(format!(
+            "{shown}: holds {} particles at step {}, but its scene builds {} particles and runs {} steps; the checkpoint does not belong to this scene",
+            ck.pos.len(),
+            ck.step,
+            sys.len(),
+            scene.steps()
+        )));
+    }
+    // The state moves out of the checkpoint: no second copy of it.
+    sys.pos = std::mem::take(&mut ck.pos).into_owned();
+    sys.vel = std::mem::take(&mut ck.vel).into_owned();
+    sys.bonds = std::mem::take(&mut ck.bonds).into_owned();
+    sys.broken = std::mem::take(&mut ck.broken).into_owned();
+    let (engine, _) = Engine::resume(
+        sys,
+        &scene.setup(),
+        Resume {
+            step: ck.step,
+            at_build: &ck.at_build,
+            builds: ck.builds,
+        },
+    );
+    let same = |a: &Vector3<f64>, b: &Vector3<f64>| {
+        a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+    };
+    if let Some(i) = (0..ck.force.len()).find(|&i| !same(&engine.sys().force[i], &ck.force[i])) {
+        return Err(Error::Run(format!(
+            "{shown}: the force on particle {} recomputed at step {} differs from the saved one; this build cannot continue the run bit-identically",
+            i + 1,
+            ck.step
+        )));
+    }
+    Ok((engine, stab))
 }
 
 /// The staging folder and final folder of the run that `dir` names: `DIR.partial` and

@@ -67,11 +67,7 @@ pub fn write_deck(dir: &Path, deck: &Deck) -> Result<(), Error> {
 }
 
 fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
-    let m = &scene.material;
-    let r = &scene.run;
-    let bonded = !sys.bonds.is_empty() && m.kappa > 0.0;
-    let breaking = scene.breaking.filter(|_| bonded);
-    let cut = m.contact().cutoff();
+    let bonded = !sys.bonds.is_empty() && scene.material.kappa > 0.0;
     let mut s = String::new();
     let mut line = |t: String| {
         s.push_str(&t);
@@ -82,6 +78,16 @@ fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
         scene.name
     ));
     line("# Regenerate it from the scene; docs/lammps.md explains every line.".into());
+    system_lines(scene, sys, bonded, &mut line);
+    physics_lines(scene, bonded, &mut line);
+    output_lines(scene, bonded, opts, &mut line);
+    s
+}
+
+/// Units, atom style, boundaries, atom order, `newton`, ghost cutoff and `read_data`.
+fn system_lines(scene: &Scene, sys: &System, bonded: bool, line: &mut impl FnMut(String)) {
+    let (m, r) = (&scene.material, &scene.run);
+    let breaking = scene.breaking.filter(|_| bonded);
     line("units lj".into());
     line("atom_style bond".into());
     line("boundary m m m".into());
@@ -118,6 +124,12 @@ fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
     } else {
         line("read_data data.lammps".into());
     }
+}
+
+/// The two terms, breaking, the neighbour list and the integrator.
+fn physics_lines(scene: &Scene, bonded: bool, line: &mut impl FnMut(String)) {
+    let (m, r) = (&scene.material, &scene.run);
+    let cut = m.contact().cutoff();
     line(format!("pair_style lj/cut {}", float(cut)));
     line(format!(
         "pair_coeff * * {} {}",
@@ -138,12 +150,18 @@ fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
     line("neigh_modify every 1 delay 0 check yes".into());
     line(format!("timestep {}", float(r.dt)));
     line("fix NVE all nve".into());
+    if let Some(b) = scene.breaking.filter(|_| bonded) {
+        line(format!("fix BRK all bond/break 1 1 {}", float(b.r_cut)));
+    }
+}
+
+/// Thermo, dump and the run, on hvi-dem's schedule.
+fn output_lines(scene: &Scene, bonded: bool, opts: DeckOptions, line: &mut impl FnMut(String)) {
     let mut thermo = "step pe ke etotal evdwl".to_string();
     if bonded {
         thermo.push_str(" ebond bonds");
     }
-    if let Some(b) = breaking {
-        line(format!("fix BRK all bond/break 1 1 {}", float(b.r_cut)));
+    if scene.breaking.is_some() && bonded {
         thermo.push_str(" f_BRK[1] f_BRK[2]");
     }
     line(format!("thermo_style custom {thermo}"));
@@ -164,7 +182,6 @@ fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
         line("dump_modify D sort id format float %.17g".into());
     }
     line(format!("run {}", schedule.steps));
-    s
 }
 
 /// The most 1-2, 1-3 and 1-4 partners of any atom: distinct atoms within three bonds.

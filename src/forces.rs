@@ -62,16 +62,31 @@ pub fn bond_forces(
     let mut energy = 0.0;
     for &b in bonds {
         let (d, rsq) = bond_rsq(pos, b);
-        // No branch on `r > r_eq` (bonds sit at r_eq ± noise, so it would mispredict
-        // half the time): a compressed bond gets the exact zero of `max(r − r_eq, 0)`.
-        let fbond = bond.force_over_r(rsq);
-        force[b.i as usize] += d * fbond;
-        force[b.j as usize] -= d * fbond;
-        if tally {
-            energy += bond.energy(rsq.sqrt());
-        }
+        energy += apply_bond(bond, b, d, rsq, force, tally);
     }
     energy
+}
+
+/// One bond's force `±fbond·d` on its two ends; its energy when `tally` (0 otherwise).
+/// No branch on `r > r_eq` (bonds sit at r_eq ± noise, so it would mispredict half the
+/// time): a compressed bond gets the exact zero of `max(r − r_eq, 0)`.
+#[inline]
+fn apply_bond(
+    bond: &Bond,
+    b: BondPair,
+    d: Vector3<f64>,
+    rsq: f64,
+    force: &mut [Vector3<f64>],
+    tally: bool,
+) -> f64 {
+    let fbond = bond.force_over_r(rsq);
+    force[b.i as usize] += d * fbond;
+    force[b.j as usize] -= d * fbond;
+    if tally {
+        bond.energy(rsq.sqrt())
+    } else {
+        0.0
+    }
 }
 
 /// [`bond_forces`] with the break check fused in, for the engine's fused path: a bond
@@ -92,13 +107,8 @@ pub fn bond_forces_deferring(
         let (d, rsq) = bond_rsq(pos, b);
         if rsq > cutsq {
             deferred.push((k as u32, rsq));
-            continue;
-        }
-        let fbond = bond.force_over_r(rsq);
-        force[b.i as usize] += d * fbond;
-        force[b.j as usize] -= d * fbond;
-        if tally {
-            energy += bond.energy(rsq.sqrt());
+        } else {
+            energy += apply_bond(bond, b, d, rsq, force, tally);
         }
     }
     energy

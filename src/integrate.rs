@@ -48,7 +48,7 @@ use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::forces::{bond_forces, bond_forces_deferring, contact_forces, Potential};
-use crate::model::{bond_rsq, Bond, Breaking, Contact, Material, Nominations};
+use crate::model::{bond_rsq, Bond, BondPair, Breaking, Contact, Material, Nominations};
 use crate::neighbor::NeighborList;
 use crate::system::{BrokenBond, System};
 
@@ -118,6 +118,19 @@ struct BreakScratch {
     candidates: Vec<(u32, f64)>,
     /// Indices of the bonds breaking now, ascending.
     breaking_now: Vec<u32>,
+}
+
+impl BreakScratch {
+    /// The rule's choice among the candidates, into `breaking_now`.
+    fn select(&mut self, breaking: Breaking, bonds: &[BondPair], n: usize) {
+        breaking.rule.select(
+            bonds,
+            &self.candidates,
+            n,
+            &mut self.nominations,
+            &mut self.breaking_now,
+        );
+    }
 }
 
 /// The state and everything one step needs. The engine does only the work the scene
@@ -265,13 +278,7 @@ impl Engine {
             return (energy, 0);
         }
         let clock = Instant::now();
-        breaking.rule.select(
-            &s.bonds,
-            &scratch.candidates,
-            s.pos.len(),
-            &mut scratch.nominations,
-            &mut scratch.breaking_now,
-        );
+        scratch.select(breaking, &s.bonds, s.pos.len());
         let survivors = scratch.candidates.len() > scratch.breaking_now.len();
         let breaks = self.remove_broken(&bond);
         self.times.breaking += clock.elapsed().as_secs_f64();
@@ -315,13 +322,7 @@ impl Engine {
         }
         let mut breaks = 0;
         if !scratch.candidates.is_empty() {
-            breaking.rule.select(
-                &s.bonds,
-                &scratch.candidates,
-                s.pos.len(),
-                &mut scratch.nominations,
-                &mut scratch.breaking_now,
-            );
+            scratch.select(breaking, &s.bonds, s.pos.len());
             breaks = self.remove_broken(&bond);
         }
         self.times.breaking += clock.elapsed().as_secs_f64();

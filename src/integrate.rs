@@ -6,13 +6,13 @@
 //!
 //! | stage | LAMMPS | here |
 //! |---|---|---|
-//! | 1. initial integrate | `fix nve` `initial_integrate` | [`Engine::initial_integrate`]: `v += ½ dt F/m`, then `x += dt v`, particle by particle |
-//! | 2. post-integrate | `fix bond/break` `post_integrate` | [`Engine::post_integrate`]: break check, rule, removal, booking |
-//! | 3. neighbour decision | `neighbor->decide()`, `neighbor->build()` | [`Engine::neighbor_decide`]: rebuild when a particle moved more than skin/2 |
-//! | 4. force clear | `force_clear()` | [`Engine::force_clear`]: `F_i = 0` |
-//! | 5. contact | `pair->compute()` | [`Engine::contact`]: pairs in neighbour-list order |
-//! | 6. bonds | `bond->compute()` | [`Engine::bonds`]: bonds in bond-list order |
-//! | 7. final integrate | `fix nve` `final_integrate` | [`Engine::final_integrate`]: `v += ½ dt F/m` |
+//! | 1. initial integrate | `fix nve` `initial_integrate` | `Engine::initial_integrate`: `v += ½ dt F/m`, then `x += dt v`, particle by particle |
+//! | 2. post-integrate | `fix bond/break` `post_integrate` | `Engine::post_integrate`: break check, rule, removal, booking |
+//! | 3. neighbour decision | `neighbor->decide()`, `neighbor->build()` | `Engine::neighbor_decide`: rebuild when a particle moved more than skin/2 |
+//! | 4. force clear | `force_clear()` | `Engine::force_clear`: `F_i = 0` |
+//! | 5. contact | `pair->compute()` | `Engine::contact`: pairs in neighbour-list order |
+//! | 6. bonds | `bond->compute()` | `Engine::bonds`: bonds in bond-list order |
+//! | 7. final integrate | `fix nve` `final_integrate` | `Engine::final_integrate`: `v += ½ dt F/m` |
 //!
 //! **The summation contract.** Each force `F_i` is summed in exactly this order, which a
 //! port must follow to reproduce hvi-dem bit for bit:
@@ -233,7 +233,7 @@ impl Engine {
 
     /// The step with the break check fused into the bond stage. Neither the neighbour
     /// decision nor the contact stage depends on the bonds, so checking the bonds after
-    /// them changes nothing; see [`Engine::bonds_checking_breaks`] for why the bond forces
+    /// them changes nothing; see `Engine::bonds_checking_breaks` for why the bond forces
     /// are the stage list's.
     fn step_fused(&mut self, tally: bool) -> Tally {
         self.initial_integrate();
@@ -251,7 +251,7 @@ impl Engine {
 
     /// Stages 2 and 6 in one pass over the bonds: a bond over r_cut is set aside, every
     /// other one applied in bond order; then the rule picks which of those set aside break,
-    /// and they are removed and booked as in [`Engine::post_integrate`]. When every
+    /// and they are removed and booked as in `Engine::post_integrate`. When every
     /// candidate breaks, the forces are the stage list's: the same bonds were applied in
     /// the same order. When one survives, its force belongs at its place in the list, so
     /// the force clear, contact and bond stages are redone on the new bond list (a few

@@ -14,7 +14,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     write_with(path, |w| w.write_all(bytes))
 }
 
-/// As [`write`], streaming: `fill` writes into the buffered temporary file, so a large file
+/// As [`write()`], streaming: `fill` writes into the buffered temporary file, so a large file
 /// (a final dump) never has to sit in memory whole.
 pub fn write_with(
     path: &Path,

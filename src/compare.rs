@@ -252,17 +252,15 @@ pub fn table(err: &[Point], envelope: Option<(&[Point], &Bound)>, dt: Option<f64
     s
 }
 
-/// A line to plot: `(step, value)` points and an RGB colour.
-pub type Series<'a> = (&'a [(u64, f64)], [u8; 3]);
+/// A line to plot: `(step, value)` points, an RGB colour and its legend text.
+pub type Series<'a> = (&'a [(u64, f64)], [u8; 3], &'a str);
 
-/// Plot series on a log-scale y axis against step as a PNG without text (the caller
-/// describes the axes): white background, light grey lines at every decade, each series a
-/// coloured polyline; zeros are drawn at the bottom edge. Returns the decade range drawn.
+/// Plot series on a log-scale y axis against step as a PNG with axes, grid and legend;
+/// zeros (exact agreement) are drawn at the bottom edge. Returns the decade range drawn.
 pub fn plot_png(path: &Path, series: &[Series]) -> Result<(i32, i32), Error> {
-    let (w, h) = (800usize, 500usize);
     let positive = series
         .iter()
-        .flat_map(|(s, _)| s.iter().map(|p| p.1))
+        .flat_map(|(s, _, _)| s.iter().map(|p| p.1))
         .filter(|v| *v > 0.0 && v.is_finite());
     let (lo, hi) = positive.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
         (a.min(v), b.max(v))
@@ -273,54 +271,33 @@ pub fn plot_png(path: &Path, series: &[Series]) -> Result<(i32, i32), Error> {
     } else {
         (-17, -16)
     };
+    let floor = 10f64.powi(d0);
     let smax = series
         .iter()
-        .flat_map(|(s, _)| s.iter().map(|p| p.0))
+        .flat_map(|(s, _, _)| s.iter().map(|p| p.0))
         .max()
         .unwrap_or(1)
         .max(1) as f64;
-    let mut img = vec![255u8; w * h * 3];
-    let put = |x: i64, y: i64, c: [u8; 3], img: &mut Vec<u8>| {
-        if (0..w as i64).contains(&x) && (0..h as i64).contains(&y) {
-            let k = (y as usize * w + x as usize) * 3;
-            img[k..k + 3].copy_from_slice(&c);
-        }
-    };
-    let to_y = |v: f64| -> f64 {
-        let l = if v > 0.0 && v.is_finite() {
-            v.log10()
-        } else {
-            d0 as f64
-        };
-        (h - 1) as f64 * (1.0 - (l - d0 as f64) / (d1 - d0) as f64)
-    };
-    for d in d0..=d1 {
-        let y = to_y(10f64.powi(d)).round() as i64;
-        for x in 0..w as i64 {
-            put(x, y, [210, 210, 210], &mut img);
-        }
-    }
-    for (s, c) in series {
-        let pts: Vec<(f64, f64)> = s
+    let chart = crate::plot::Chart {
+        title: "run against run, by particle id".to_string(),
+        x_label: "step".to_string(),
+        y_label: "max difference (σ, σ/τ)".to_string(),
+        log_y: true,
+        x_range: Some((0.0, smax)),
+        y_range: Some((floor, 10f64.powi(d1))),
+        lines: series
             .iter()
-            .map(|p| ((w - 1) as f64 * p.0 as f64 / smax, to_y(p.1)))
-            .collect();
-        for seg in pts.windows(2) {
-            let ((x0, y0), (x1, y1)) = (seg[0], seg[1]);
-            let n = ((x1 - x0).abs().max((y1 - y0).abs()).ceil() as usize).max(1);
-            for k in 0..=n {
-                let t = k as f64 / n as f64;
-                let (x, y) = (x0 + t * (x1 - x0), y0 + t * (y1 - y0));
-                for (ox, oy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                    put(x as i64 + ox, y as i64 + oy, *c, &mut img);
-                }
-            }
-        }
-        if pts.len() == 1 {
-            put(pts[0].0 as i64, pts[0].1 as i64, *c, &mut img);
-        }
-    }
-    crate::analysis::picture::write_png(path, w, h, &img)?;
+            .map(|(s, c, label)| {
+                let pts = s
+                    .iter()
+                    .map(|p| (p.0 as f64, if p.1 > 0.0 { p.1 } else { floor }))
+                    .collect();
+                crate::plot::Line::new(label, *c, pts)
+            })
+            .collect(),
+        ..Default::default()
+    };
+    chart.write_png(path, (900, 560))?;
     Ok((d0, d1))
 }
 

@@ -32,6 +32,7 @@ pub mod io;
 pub mod ledger;
 pub mod model;
 pub mod neighbor;
+pub mod plot;
 pub mod run;
 pub mod scene;
 pub mod schedule;

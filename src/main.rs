@@ -465,14 +465,17 @@ fn write_comparison(
         pts.iter().map(|p| (p.step, f(p))).collect()
     };
     let mut lines = vec![
-        (series(|p| p.dx, err), [200, 30, 30]),
-        (series(|p| p.dv, err), [240, 150, 30]),
+        (series(|p| p.dx, err), [200, 30, 30], "|Δx| A–B"),
+        (series(|p| p.dv, err), [240, 150, 30], "|Δv| A–B"),
     ];
     if let Some(env) = env {
-        lines.push((series(|p| p.dx, env), [30, 60, 200]));
-        lines.push((series(|p| p.dv, env), [60, 180, 220]));
+        lines.push((series(|p| p.dx, env), [30, 60, 200], "|Δx| B–envelope"));
+        lines.push((series(|p| p.dv, env), [60, 180, 220], "|Δv| B–envelope"));
     }
-    let refs: Vec<compare::Series> = lines.iter().map(|(s, c)| (s.as_slice(), *c)).collect();
+    let refs: Vec<compare::Series> = lines
+        .iter()
+        .map(|(s, c, l)| (s.as_slice(), *c, *l))
+        .collect();
     let png = dir.join("compare.png");
     let (d0, d1) = compare::plot_png(&png, &refs)?;
     let last = err.last().map_or(0, |p| p.step);

@@ -1,7 +1,8 @@
 //! Time-step bounds from the stiffest motion a scene can excite.
 //!
 //! Velocity Verlet on a harmonic mode of angular frequency ω is stable for `dt·ω < 2` and
-//! its energy error grows as `(dt·ω)²`. Two frequencies matter (../DESIGN.md §2):
+//! its energy error grows as `(dt·ω)²`. Two frequencies matter (docs/model.md, "Stability";
+//! docs/course/08-time-step.md):
 //! - bonds: the simple cubic lattice's highest mode is `ω_bond = 2·sqrt(κ/m)`;
 //! - contact: at the closest approach `r_min` of the fastest head-on pair,
 //!   `φ_c(r_min) = ½ μ v_rel²` with `μ = m/2`, the contact stiffness is `φ_c''(r_min)`,

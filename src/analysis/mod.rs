@@ -1,5 +1,5 @@
 //! What an impact run produced: fragments and the debris cloud, in reduced units, in the
-//! seed's normalisation (by v0 and D) and, with `[units]`, in physical units.
+//! normalisation (by v0 and D) of Watson & Steinhauser, Materials 10(4):379 (2017), and, with `[units]`, in physical units.
 //!
 //! A run folder holds the final state as `final.lammpstrj` (one dump frame) and the
 //! intact bonds as `bonds.tsv`; `hvi-dem analyze DIR` reads them back, so analysing a

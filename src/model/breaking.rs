@@ -20,7 +20,7 @@ pub struct Breaking {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum BreakRule {
-    /// Every over-stretched bond breaks at that check (the seed's wording).
+    /// Every over-stretched bond breaks at that check (the wording of Watson & Steinhauser, Materials 10(4):379, 2017).
     All,
     /// LAMMPS `fix bond/break`: each particle nominates its longest over-stretched bond
     /// (the earlier one in bond order on a tie); a bond breaks only when both ends

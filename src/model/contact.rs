@@ -7,7 +7,7 @@
 /// F(r)   = −dφ_c/dr = (24ε/r)[2(σ/r)^12 − (σ/r)^6]   (positive: repulsive)
 /// ```
 ///
-/// The seed writes eq. (3) as `ε[(σ/r)^12 − (σ/r)^6]` "shifted upwards by ε". Only the
+/// Watson & Steinhauser, Materials 10(4):379 (2017), write eq. (3) as `ε[(σ/r)^12 − (σ/r)^6]` "shifted upwards by ε". Only the
 /// conventional 4ε form shifted by ε is zero and continuous at `r_eq` (its minimum), so
 /// that is the reading implemented here. It is exactly LAMMPS's `lj/cut` with cutoff
 /// `r_eq` and `pair_modify shift yes`, and the constants below are LAMMPS's `lj1..lj4`.

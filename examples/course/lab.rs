@@ -585,7 +585,7 @@ fn sweep(scratch: &Path) -> Lab {
         }],
     );
     ch.log_x = true;
-    ch.y_range = Some((0.0, 1.05));
+    ch.y_range = Some((0.0, 1.3));
     Lab {
         answers,
         figure: Figure::Chart(ch),

@@ -427,6 +427,18 @@ impl Engine {
         self.sys.vel.iter_mut().for_each(|v| *v = -*v);
     }
 
+    /// Change each particle's velocity in place by `f(index, &mut v)`. Forces depend on
+    /// positions only, so the engine's invariant holds. The conformance kit injects
+    /// round-off this way: its bound runs scale every velocity component by `1 + u·ξ`
+    /// after each step (see [`crate::conformance::levels`]).
+    pub fn perturb_velocities(&mut self, mut f: impl FnMut(usize, &mut Vector3<f64>)) {
+        self.sys
+            .vel
+            .iter_mut()
+            .enumerate()
+            .for_each(|(i, v)| f(i, v));
+    }
+
     /// The state, given up.
     pub fn into_sys(self) -> System {
         self.sys

@@ -22,6 +22,7 @@ pub mod build;
 pub mod calibrate;
 pub mod checkpoint;
 pub mod compare;
+pub mod conformance;
 pub mod error;
 pub mod forces;
 pub mod integrate;

@@ -73,6 +73,8 @@ enum Command {
     /// Compare two runs' dumps frame by frame by particle id (runs: dump files or folders
     /// holding dump.lammpstrj).
     Compare(CompareArgs),
+    /// The conformance kit: write the suite, run hvi-dem as a port, check a port.
+    Conformance(ConformanceArgs),
 }
 
 #[derive(Args)]
@@ -167,6 +169,50 @@ struct CompareArgs {
     out: Option<PathBuf>,
 }
 
+#[derive(Args)]
+struct ConformanceArgs {
+    #[command(subcommand)]
+    action: ConformanceAction,
+}
+
+#[derive(Subcommand)]
+enum ConformanceAction {
+    /// Write the versioned suite into DIR (one folder per case).
+    Write {
+        dir: PathBuf,
+        /// The quick subset (under a minute in hvi-dem and in serial LAMMPS).
+        #[arg(long)]
+        quick: bool,
+    },
+    /// Run hvi-dem on every case (member) of DIR and write the port files into PORTDIR.
+    Port {
+        dir: PathBuf,
+        port_dir: PathBuf,
+        /// honest: the engine; f32: state stored rounded to f32 after every step;
+        /// all-rule: break rule `all` (a wrong port).
+        #[arg(long, value_enum, default_value = "honest")]
+        variant: hvi_dem::conformance::Variant,
+    },
+    /// Judge the port in PORTDIR against the suite DIR; exit 0 when every applicable
+    /// level passes, 1 when one fails.
+    Check {
+        dir: PathBuf,
+        port_dir: PathBuf,
+        /// The port's arithmetic: f64 is judged at L1, f32 and mixed at L2.
+        #[arg(long, value_enum, default_value = "f64")]
+        precision: hvi_dem::conformance::Precision,
+        /// Factor c on the perturbed runs' divergence.
+        #[arg(long, default_value_t = hvi_dem::conformance::levels::BoundSpec::default().factor)]
+        factor: f64,
+        /// Perturbed runs that measure the bound.
+        #[arg(long, default_value_t = hvi_dem::conformance::levels::BoundSpec::default().runs)]
+        runs: usize,
+        /// Family-wise false-alarm rate of each ensemble case's L3 tests.
+        #[arg(long, default_value_t = 0.01)]
+        alpha: f64,
+    },
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match dispatch(cli.command) {
@@ -189,6 +235,7 @@ fn dispatch(command: Command) -> Result<(), Error> {
         Command::Check(a) => cmd_check(a),
         Command::Deck(a) => cmd_deck(a),
         Command::Compare(a) => cmd_compare(a),
+        Command::Conformance(a) => cmd_conformance(a),
     }
 }
 
@@ -481,6 +528,88 @@ fn write_comparison(
         p.display(),
         png.display(),
     ))
+}
+
+fn cmd_conformance(a: ConformanceArgs) -> Result<(), Error> {
+    use hvi_dem::conformance::{cases, check, levels::BoundSpec, port, suite};
+    let started = std::time::Instant::now();
+    match a.action {
+        ConformanceAction::Write { dir, quick } => {
+            let list = if quick { cases::quick() } else { cases::all() };
+            suite::write(&dir, &list, quick)?;
+            say!(
+                "wrote {} cases ({} runs) into {}",
+                list.len(),
+                list.iter().map(|c| c.members.max(1)).sum::<usize>(),
+                dir.display()
+            );
+        }
+        ConformanceAction::Port {
+            dir,
+            port_dir,
+            variant,
+        } => {
+            let n = port::port(&dir, &port_dir, variant)?;
+            say!(
+                "ran {n} runs as the {variant:?} port in {:.1} s; port files in {}",
+                started.elapsed().as_secs_f64(),
+                port_dir.display()
+            );
+        }
+        ConformanceAction::Check {
+            dir,
+            port_dir,
+            precision,
+            factor,
+            runs,
+            alpha,
+        } => {
+            if !(factor >= 1.0 && runs >= 1 && alpha > 0.0 && alpha < 1.0) {
+                return Err(Error::Input(
+                    "conformance check: need --factor ≥ 1, --runs ≥ 1 and 0 < --alpha < 1".into(),
+                ));
+            }
+            let spec = check::CheckSpec {
+                precision,
+                bound: BoundSpec {
+                    factor,
+                    runs,
+                    ..BoundSpec::default()
+                },
+                alpha,
+            };
+            let report = check::check(&dir, &port_dir, &spec)?;
+            say!("case\tlevel\tverdict\tfirst failure\tdetail");
+            for r in &report.rows {
+                say!(
+                    "{}\t{}\t{}\t{}\t{}",
+                    r.case,
+                    r.level,
+                    r.verdict,
+                    r.first,
+                    r.detail
+                );
+            }
+            say!(
+                "wrote conformance.tsv, conformance-l3.tsv (every L3 p-value) and conformance.png into {}: log y = |Δ|/bound per judged dump step (1 = the grey line at 1e0), x = each case's judged range; {}",
+                port_dir.display(),
+                check::plot_caption(&report)
+            );
+            let applicable = report.rows.iter().filter(|r| r.verdict != "n/a").count();
+            say!(
+                "{} of {applicable} applicable levels pass ({:.1} s)",
+                applicable - report.failures(),
+                started.elapsed().as_secs_f64()
+            );
+            if report.failures() > 0 {
+                return Err(Error::Run(format!(
+                    "conformance: {} of {applicable} applicable levels fail",
+                    report.failures()
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn verdict(dt: f64, st: &hvi_dem::stability::Stability) -> &'static str {

@@ -1,0 +1,250 @@
+//! hvi-dem as a port: running a case (member) on the case's schedule, honestly, with
+//! its state stored in f32, with the `all` break rule, or with round-off injected into
+//! the velocities (the runs that measure the trajectory bound); and writing a port's
+//! files: `dump.lammpstrj`, `energies.tsv` and `bonds.tsv`.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rayon::prelude::*;
+
+use super::{read_scene, read_suite, Variant};
+use crate::error::Error;
+use crate::integrate::{Engine, Resume};
+use crate::io::atomic;
+use crate::io::dump::Frame;
+use crate::io::float;
+use crate::model::BreakRule;
+use crate::scene::Scene;
+use crate::schedule::Schedule;
+use crate::system::System;
+
+/// One row of `energies.tsv`: `step kinetic contact bond breaks`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Energies {
+    pub step: u64,
+    /// `Σ ½ m v²` (ε).
+    pub kinetic: f64,
+    /// Contact (pair) energy (ε).
+    pub contact: f64,
+    /// Bond energy (ε).
+    pub bond: f64,
+    /// Bonds broken so far.
+    pub breaks: usize,
+}
+
+/// What a port run produced: the dump frames, the thermo rows and the intact bonds at
+/// the last step (1-based ids).
+#[derive(Debug, Clone, Default)]
+pub struct Output {
+    pub frames: Vec<Frame>,
+    pub energies: Vec<Energies>,
+    pub bonds: Vec<[u64; 2]>,
+}
+
+/// Round-off injected after every step, as a bound run does it ([`super::levels`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Perturbation {
+    None,
+    /// Every velocity component `v ← v·(1 + u·ξ)`, ξ uniform in [−1, 1] drawn from a
+    /// generator seeded with `seed`: one rounding of the stored velocity.
+    Relative {
+        u: f64,
+        seed: u64,
+    },
+    /// Every velocity component `v ← v + u·ξ·Δv`, Δv the step's change of it: the force
+    /// (hence the increment) carries the round-off, the state does not.
+    Increment {
+        u: f64,
+        seed: u64,
+    },
+}
+
+/// Run `scene` as `variant` with `perturbation`, keeping a frame at every dump step and
+/// an energy row at every thermo step of the scene's schedule.
+pub fn run(scene: &Scene, variant: Variant, perturbation: Perturbation) -> Result<Output, Error> {
+    let mut scene = scene.clone();
+    if variant == Variant::AllRule {
+        if let Some(b) = scene.breaking.as_mut() {
+            b.rule = BreakRule::All;
+        }
+    }
+    let schedule = Schedule::of(&scene);
+    let setup = scene.setup();
+    let (mut engine, potential) = Engine::new(scene.build()?, &setup);
+    let mut out = Output::default();
+    record(&mut out, &engine, &schedule, Some(potential));
+    let seed = match perturbation {
+        Perturbation::None => 0,
+        Perturbation::Relative { seed, .. } | Perturbation::Increment { seed, .. } => seed,
+    };
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut before: Vec<Vector3<f64>> = Vec::new();
+    for step in 1..=schedule.steps {
+        if matches!(perturbation, Perturbation::Increment { .. }) {
+            before.clone_from(&engine.sys().vel);
+        }
+        let tally = engine.step(schedule.thermo_at(step));
+        let mut potential = tally.potential;
+        match perturbation {
+            Perturbation::None => {}
+            Perturbation::Relative { u, .. } => engine.perturb_velocities(|_, v| {
+                v.iter_mut()
+                    .for_each(|c| *c *= 1.0 + u * rng.random_range(-1.0..=1.0))
+            }),
+            Perturbation::Increment { u, .. } => engine.perturb_velocities(|i, v| {
+                for k in 0..3 {
+                    v[k] += u * rng.random_range(-1.0..=1.0) * (v[k] - before[i][k]);
+                }
+            }),
+        }
+        if variant == Variant::F32 {
+            let (rounded, p) = rounded_to_f32(engine, &setup);
+            engine = rounded;
+            potential = potential.map(|_| p);
+        }
+        record(&mut out, &engine, &schedule, potential);
+    }
+    out.bonds = engine
+        .sys()
+        .bonds
+        .iter()
+        .map(|b| [b.i as u64 + 1, b.j as u64 + 1])
+        .collect();
+    Ok(out)
+}
+
+/// The engine with positions and velocities rounded to the nearest f32, its forces and
+/// neighbour list remade for the rounded positions (the step counter kept), and the
+/// potential energy there.
+fn rounded_to_f32(
+    engine: Engine,
+    setup: &crate::integrate::Setup,
+) -> (Engine, crate::forces::Potential) {
+    let step = engine.steps_taken();
+    let builds = engine.neighbors().builds;
+    let mut sys: System = engine.into_sys();
+    let round = |v: &mut Vector3<f64>| v.iter_mut().for_each(|c| *c = *c as f32 as f64);
+    sys.pos.iter_mut().for_each(round);
+    sys.vel.iter_mut().for_each(round);
+    let at_build = sys.pos.clone();
+    Engine::resume(
+        sys,
+        setup,
+        Resume {
+            step,
+            at_build: &at_build,
+            builds,
+        },
+    )
+}
+
+/// Keep the frame and the energy row `engine`'s step is scheduled for.
+fn record(
+    out: &mut Output,
+    engine: &Engine,
+    schedule: &Schedule,
+    potential: Option<crate::forces::Potential>,
+) {
+    let (step, s) = (engine.steps_taken(), engine.sys());
+    if schedule.dump_at(step) {
+        out.frames.push(frame(step, s));
+    }
+    if let Some(p) = potential.filter(|_| schedule.thermo_at(step)) {
+        out.energies.push(Energies {
+            step,
+            kinetic: 0.5 * s.mass * s.vel.iter().map(|v| v.norm_squared()).sum::<f64>(),
+            contact: p.contact,
+            bond: p.bond,
+            breaks: s.broken.len(),
+        });
+    }
+}
+
+/// The dump frame of `s` at `step`: ids 1..N, type = body + 1.
+fn frame(step: u64, s: &System) -> Frame {
+    Frame {
+        step,
+        ids: (1..=s.len() as u64).collect(),
+        types: s.body.iter().map(|b| b + 1).collect(),
+        pos: s.pos.iter().map(|x| [x.x, x.y, x.z]).collect(),
+        vel: s.vel.iter().map(|v| [v.x, v.y, v.z]).collect(),
+    }
+}
+
+/// Write `out` into `dir`: `dump.lammpstrj`, `energies.tsv`, `bonds.tsv`.
+pub fn write_output(dir: &Path, out: &Output) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let mut d = String::new();
+    for f in &out.frames {
+        let _ = writeln!(
+            d,
+            "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS ss ss ss",
+            f.step,
+            f.ids.len()
+        );
+        for k in 0..3 {
+            let lo = f.pos.iter().map(|x| x[k]).fold(f64::INFINITY, f64::min);
+            let hi = f.pos.iter().map(|x| x[k]).fold(f64::NEG_INFINITY, f64::max);
+            let _ = writeln!(d, "{} {}", float(lo), float(hi));
+        }
+        d.push_str("ITEM: ATOMS id type x y z vx vy vz\n");
+        for i in 0..f.ids.len() {
+            let (x, v) = (f.pos[i], f.vel[i]);
+            let _ = writeln!(
+                d,
+                "{} {} {} {} {} {} {} {}",
+                f.ids[i],
+                f.types[i],
+                float(x[0]),
+                float(x[1]),
+                float(x[2]),
+                float(v[0]),
+                float(v[1]),
+                float(v[2])
+            );
+        }
+    }
+    atomic::write(&dir.join("dump.lammpstrj"), d.as_bytes())?;
+    let mut e = String::from("step\tkinetic\tcontact\tbond\tbreaks\n");
+    for r in &out.energies {
+        let _ = writeln!(
+            e,
+            "{}\t{}\t{}\t{}\t{}",
+            r.step,
+            float(r.kinetic),
+            float(r.contact),
+            float(r.bond),
+            r.breaks
+        );
+    }
+    atomic::write(&dir.join("energies.tsv"), e.as_bytes())?;
+    let mut b = String::from("# intact bonds at the last step: id_i id_j\n");
+    for [i, j] in &out.bonds {
+        let _ = writeln!(b, "{i} {j}");
+    }
+    atomic::write(&dir.join("bonds.tsv"), b.as_bytes())
+}
+
+/// Run every case (member) of the suite in `dir` as `variant`, in parallel, writing the
+/// port files into `port_dir`. Returns the number of runs.
+pub fn port(dir: &Path, port_dir: &Path, variant: Variant) -> Result<usize, Error> {
+    let (_, cases) = read_suite(dir)?;
+    let runs: Vec<(std::path::PathBuf, std::path::PathBuf)> = cases
+        .iter()
+        .flat_map(|c| c.run_dirs(dir).into_iter().zip(c.run_dirs(port_dir)))
+        .collect();
+    let scenes = runs
+        .iter()
+        .map(|(d, _)| read_scene(d))
+        .collect::<Result<Vec<_>, _>>()?;
+    runs.par_iter()
+        .zip(&scenes)
+        .try_for_each(|((_, out), scene)| {
+            write_output(out, &run(scene, variant, Perturbation::None)?)
+        })?;
+    Ok(runs.len())
+}

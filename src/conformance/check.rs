@@ -549,7 +549,13 @@ fn l3(
     let row = Row {
         case: c.name.clone(),
         level: "L3",
-        verdict: if reject.iter().any(|&r| r) { "FAIL" } else { "pass" },
+        verdict: if tests.is_empty() {
+            "n/a"
+        } else if reject.iter().any(|&r| r) {
+            "FAIL"
+        } else {
+            "pass"
+        },
         first,
         detail: format!(
             "{} tests, {} members each, Holm at α = {alpha}; smallest p = {}; {} rejected; detects a shift of means of {d:.2} standard deviations with power 0.8 ({:.0} members per ensemble for 1 sd); observables at steps {} and {} (trajectory horizon {}){}",

@@ -63,7 +63,7 @@ impl Precision {
                 u: f64::EPSILON / 2.0,
                 seed,
             },
-            Precision::F32 => Perturbation::Relative { u: u32_, seed },
+            Precision::F32 => Perturbation::Storage { u: u32_, seed },
             Precision::Mixed => Perturbation::Increment { u: u32_, seed },
         }
     }

@@ -57,10 +57,12 @@ pub enum Perturbation {
     },
     /// Every velocity component `v ← v + u·ξ·Δv`, Δv the step's change of it: the force
     /// (hence the increment) carries the round-off, the state does not.
-    Increment {
-        u: f64,
-        seed: u64,
-    },
+    Increment { u: f64, seed: u64 },
+    /// Every position and velocity component `c ← c·(1 + u·ξ_c)`, ξ_c uniform in
+    /// [−1, 1] drawn once per component for the whole run: storage rounding with a bias
+    /// that never averages out, so the error it seeds grows linearly — the worst case of
+    /// storing the state at unit round-off u.
+    Storage { u: f64, seed: u64 },
 }
 
 /// Run `scene` as `variant` with `perturbation`, keeping a frame at every dump step and
@@ -79,9 +81,17 @@ pub fn run(scene: &Scene, variant: Variant, perturbation: Perturbation) -> Resul
     record(&mut out, &engine, &schedule, Some(potential));
     let seed = match perturbation {
         Perturbation::None => 0,
-        Perturbation::Relative { seed, .. } | Perturbation::Increment { seed, .. } => seed,
+        Perturbation::Relative { seed, .. }
+        | Perturbation::Increment { seed, .. }
+        | Perturbation::Storage { seed, .. } => seed,
     };
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let bias: Vec<[f64; 6]> = match perturbation {
+        Perturbation::Storage { .. } => (0..engine.sys().len())
+            .map(|_| std::array::from_fn(|_| rng.random_range(-1.0..=1.0)))
+            .collect(),
+        _ => Vec::new(),
+    };
     let mut before: Vec<Vector3<f64>> = Vec::new();
     for step in 1..=schedule.steps {
         if matches!(perturbation, Perturbation::Increment { .. }) {
@@ -91,6 +101,18 @@ pub fn run(scene: &Scene, variant: Variant, perturbation: Perturbation) -> Resul
         let mut potential = tally.potential;
         match perturbation {
             Perturbation::None => {}
+            Perturbation::Storage { u, .. } => {
+                let (restated, p) = restate(engine, &setup, |sys| {
+                    for (i, b) in bias.iter().enumerate() {
+                        for k in 0..3 {
+                            sys.pos[i][k] *= 1.0 + u * b[k];
+                            sys.vel[i][k] *= 1.0 + u * b[k + 3];
+                        }
+                    }
+                });
+                engine = restated;
+                potential = potential.map(|_| p);
+            }
             Perturbation::Relative { u, .. } => engine.perturb_velocities(|_, v| {
                 v.iter_mut()
                     .for_each(|c| *c *= 1.0 + u * rng.random_range(-1.0..=1.0))
@@ -102,7 +124,11 @@ pub fn run(scene: &Scene, variant: Variant, perturbation: Perturbation) -> Resul
             }),
         }
         if variant == Variant::F32 {
-            let (rounded, p) = rounded_to_f32(engine, &setup);
+            let round = |v: &mut Vector3<f64>| v.iter_mut().for_each(|c| *c = *c as f32 as f64);
+            let (rounded, p) = restate(engine, &setup, |sys| {
+                sys.pos.iter_mut().for_each(round);
+                sys.vel.iter_mut().for_each(round);
+            });
             engine = rounded;
             potential = potential.map(|_| p);
         }
@@ -117,19 +143,18 @@ pub fn run(scene: &Scene, variant: Variant, perturbation: Perturbation) -> Resul
     Ok(out)
 }
 
-/// The engine with positions and velocities rounded to the nearest f32, its forces and
-/// neighbour list remade for the rounded positions (the step counter kept), and the
-/// potential energy there.
-fn rounded_to_f32(
+/// The engine with its state changed by `change` (positions and velocities), its
+/// forces and neighbour list remade for the new positions (the step counter kept), and
+/// the potential energy there.
+fn restate(
     engine: Engine,
     setup: &crate::integrate::Setup,
+    change: impl FnOnce(&mut System),
 ) -> (Engine, crate::forces::Potential) {
     let step = engine.steps_taken();
     let builds = engine.neighbors().builds;
     let mut sys: System = engine.into_sys();
-    let round = |v: &mut Vector3<f64>| v.iter_mut().for_each(|c| *c = *c as f32 as f64);
-    sys.pos.iter_mut().for_each(round);
-    sys.vel.iter_mut().for_each(round);
+    change(&mut sys);
     let at_build = sys.pos.clone();
     Engine::resume(
         sys,

@@ -1,0 +1,214 @@
+//! The conformance kit on hvi-dem's own ports: the honest engine passes every level of
+//! the quick suite; ports built differently but honest (perturbed at f64 round-off with
+//! other seeds; state stored in f32) pass the level of their precision; wrong ports (the
+//! `all` rule, f32 declared f64, dt 1 % off) fail at the earliest level that sees them;
+//! bad port folders are refused with exit code 2 and no report written.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+use hvi_dem::conformance::check::{check, CheckSpec, Report};
+use hvi_dem::conformance::levels::BoundSpec;
+use hvi_dem::conformance::port::{port, run, write_output, Perturbation};
+use hvi_dem::conformance::{cases, read_scene, read_suite, suite, Precision, Variant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_hvi-dem");
+
+fn scratch(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hvi-conformance-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// The quick suite, written once for every test.
+fn quick_suite() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let d = scratch("quick");
+        suite::write(&d, &cases::quick(), true).unwrap();
+        d
+    })
+}
+
+/// A suite of the named quick cases only.
+fn some_cases(tag: &str, names: &[&str]) -> PathBuf {
+    let d = scratch(tag);
+    let list: Vec<_> = cases::quick()
+        .into_iter()
+        .filter(|c| names.contains(&c.name))
+        .collect();
+    suite::write(&d, &list, true).unwrap();
+    d
+}
+
+fn spec(precision: Precision) -> CheckSpec {
+    CheckSpec {
+        precision,
+        bound: BoundSpec::default(),
+        alpha: 0.01,
+    }
+}
+
+/// The verdict and first failure of `case` at `level`.
+fn verdict<'a>(r: &'a Report, case: &str, level: &str) -> (&'a str, &'a str) {
+    let row = r
+        .rows
+        .iter()
+        .find(|x| x.case == case && x.level == level)
+        .unwrap_or_else(|| panic!("no row {case} {level}"));
+    (row.verdict, &row.first)
+}
+
+/// Run every case (member) of `dir` with `f` deciding the scene and perturbation, as a
+/// port into `out`.
+fn custom_port(dir: &Path, out: &Path, f: impl Fn(&mut hvi_dem::scene::Scene) -> Perturbation) {
+    let (_, cs) = read_suite(dir).unwrap();
+    for c in &cs {
+        for (d, o) in c.run_dirs(dir).iter().zip(c.run_dirs(out)) {
+            let mut s = read_scene(d).unwrap();
+            let p = f(&mut s);
+            write_output(&o, &run(&s, Variant::Honest, p).unwrap()).unwrap();
+        }
+    }
+}
+
+#[test]
+fn the_honest_engine_passes_every_level_of_the_quick_suite() {
+    let dir = quick_suite();
+    let out = scratch("honest");
+    port(dir, &out, Variant::Honest).unwrap();
+    let r = check(dir, &out, &spec(Precision::F64)).unwrap();
+    assert_eq!(r.failures(), 0, "{:#?}", r.rows);
+    // every case judged at L1, the ensemble case at L3 with its tests
+    assert_eq!(r.rows.iter().filter(|x| x.level == "L1").count(), 10);
+    assert_eq!(verdict(&r, "small-impact", "L3").0, "pass");
+    assert!(r.tests.len() > 20 && r.tests.iter().all(|t| !t.reject));
+    for f in ["conformance.tsv", "conformance-l3.tsv", "conformance.png"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+}
+
+#[test]
+fn the_all_rule_fails_l1_where_an_atom_has_two_overstretched_bonds() {
+    let dir = quick_suite();
+    let out = scratch("all-rule");
+    port(dir, &out, Variant::AllRule).unwrap();
+    let r = check(dir, &out, &spec(Precision::F64)).unwrap();
+    // the star has two bonds over r_cut at step 0: the lammps rule breaks one, `all` both
+    assert_eq!(verdict(&r, "star", "L1"), ("FAIL", "step 5 (position)"));
+    assert_eq!(verdict(&r, "small-impact", "L1").0, "FAIL");
+    // without breaking the rule does not matter
+    assert_eq!(verdict(&r, "thermal-block", "L1").0, "pass");
+    assert_eq!(verdict(&r, "bonded-pair", "L1").0, "pass");
+}
+
+#[test]
+fn honest_f64_ports_built_differently_stay_inside_the_l1_bound() {
+    // Perturbed at f64 round-off with seeds the bound runs do not use: an honest f64
+    // port whose sums round differently.
+    let dir = some_cases("f64-other", &["thermal-block", "stiff", "small-impact", "headon-10"]);
+    let out = scratch("f64-other-port");
+    custom_port(&dir, &out, |_| Precision::F64.perturbation(99));
+    let r = check(&dir, &out, &spec(Precision::F64)).unwrap();
+    for row in r.rows.iter().filter(|x| x.level == "L1") {
+        assert_eq!(row.verdict, "pass", "{row:?}");
+    }
+    let worst = worst_ratio(&r);
+    eprintln!("honest f64 port (seed 99): worst |Δ|/bound {worst:.3}");
+    assert!(worst < 0.5, "{worst}");
+}
+
+fn worst_ratio(r: &Report) -> f64 {
+    r.ratios
+        .iter()
+        .flat_map(|(_, v)| v.iter().map(|p| p.1))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_f32_port_passes_l2_fails_l1_and_a_dt_one_percent_off_fails_l2() {
+    let dir = some_cases("f32", &["headon-10", "thermal-block", "small-impact"]);
+    let out = scratch("f32-port");
+    port(&dir, &out, Variant::F32).unwrap();
+    let r = check(&dir, &out, &spec(Precision::F32)).unwrap();
+    assert_eq!(r.failures(), 0, "{:#?}", r.rows);
+    let worst = worst_ratio(&r);
+    eprintln!("f32 port at L2: worst |Δ|/bound {worst:.3}");
+    assert!((0.05..1.0).contains(&worst), "{worst}");
+    // declared f64 it fails L1 at the first dump step after step 0
+    let r = check(&dir, &out, &spec(Precision::F64)).unwrap();
+    assert_eq!(verdict(&r, "thermal-block", "L1"), ("FAIL", "step 50 (position)"));
+    // an f64 port with dt 1 % off fails even the f32 bound
+    let wrong = scratch("dt-port");
+    custom_port(&dir, &wrong, |s| {
+        s.run.dt *= 1.01;
+        Perturbation::None
+    });
+    let r = check(&dir, &wrong, &spec(Precision::F32)).unwrap();
+    for case in ["headon-10", "thermal-block", "small-impact"] {
+        assert_eq!(verdict(&r, case, "L2").0, "FAIL", "{case}");
+    }
+}
+
+/// `hvi-dem conformance check DIR PORT`: exit code, stderr.
+fn cli_check(dir: &Path, out: &Path) -> (i32, String) {
+    let o = Command::new(BIN)
+        .args(["conformance", "check"])
+        .arg(dir)
+        .arg(out)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn bad_port_folders_are_refused_with_exit_code_2_and_no_report() {
+    let dir = some_cases("bad", &["headon-1", "star"]);
+    let out = scratch("bad-port");
+    port(&dir, &out, Variant::Honest).unwrap();
+    let (code, _) = cli_check(&dir, &out);
+    assert_eq!(code, 0);
+    std::fs::remove_file(out.join("conformance.tsv")).unwrap();
+    let dump = out.join("star/dump.lammpstrj");
+    let good = std::fs::read_to_string(&dump).unwrap();
+    let frames: Vec<&str> = good.split("ITEM: TIMESTEP\n").collect();
+    let cases: [(String, &str); 4] = [
+        (String::new(), "missing"),
+        // the last frame dropped
+        (frames[..frames.len() - 1].join("ITEM: TIMESTEP\n"), "frames at steps 0, 5, …, 145"),
+        // an atom fewer in the last frame
+        (
+            good.replacen("NUMBER OF ATOMS\n5\n", "NUMBER OF ATOMS\n4\n", 1)
+                .replacen("\n1 1 ", "\n#1 1 ", 1)
+                .lines()
+                .filter(|l| !l.starts_with('#'))
+                .collect::<Vec<_>>()
+                .join("\n"),
+            "has 4 atoms, the case has 5",
+        ),
+        (good.replacen("ITEM: ATOMS id type x y z vx vy vz\n1 1 0", "ITEM: ATOMS id type x y z vx vy vz\n1 1 x", 1), "is not a number"),
+    ];
+    for (text, want) in cases {
+        if text.is_empty() {
+            std::fs::remove_file(&dump).unwrap();
+        } else {
+            std::fs::write(&dump, &text).unwrap();
+        }
+        let (code, err) = cli_check(&dir, &out);
+        assert_eq!(code, 2, "{want}: {err}");
+        assert!(err.contains(want) && err.lines().count() == 1, "{want}: {err}");
+        assert!(!out.join("conformance.tsv").exists());
+    }
+    std::fs::write(&dump, &good).unwrap();
+    std::fs::write(out.join("star/energies.tsv"), "step kinetic\n0 1\n").unwrap();
+    let (code, err) = cli_check(&dir, &out);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("star/energies.tsv:1: the header must be"), "{err}");
+    let (code, err) = cli_check(&out, &out);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("suite.toml"), "{err}");
+}

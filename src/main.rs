@@ -201,11 +201,12 @@ enum ConformanceAction {
         /// The port's arithmetic: f64 is judged at L1, f32 and mixed at L2.
         #[arg(long, value_enum, default_value = "f64")]
         precision: hvi_dem::conformance::Precision,
-        /// Factor c on the perturbed runs' divergence.
-        #[arg(long, default_value_t = hvi_dem::conformance::levels::BoundSpec::default().factor)]
-        factor: f64,
+        /// Factor c on the perturbed runs' divergence [default: 10 at f64 and mixed, 2 at
+        /// f32].
+        #[arg(long)]
+        factor: Option<f64>,
         /// Perturbed runs that measure the bound.
-        #[arg(long, default_value_t = hvi_dem::conformance::levels::BoundSpec::default().runs)]
+        #[arg(long, default_value_t = 4)]
         runs: usize,
         /// Family-wise false-alarm rate of each ensemble case's L3 tests.
         #[arg(long, default_value_t = 0.01)]
@@ -564,6 +565,8 @@ fn cmd_conformance(a: ConformanceArgs) -> Result<(), Error> {
             runs,
             alpha,
         } => {
+            let defaults = BoundSpec::for_precision(precision);
+            let factor = factor.unwrap_or(defaults.factor);
             if !(factor >= 1.0 && runs >= 1 && alpha > 0.0 && alpha < 1.0) {
                 return Err(Error::Input(
                     "conformance check: need --factor ≥ 1, --runs ≥ 1 and 0 < --alpha < 1".into(),
@@ -574,7 +577,7 @@ fn cmd_conformance(a: ConformanceArgs) -> Result<(), Error> {
                 bound: BoundSpec {
                     factor,
                     runs,
-                    ..BoundSpec::default()
+                    ..defaults
                 },
                 alpha,
             };

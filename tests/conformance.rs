@@ -31,12 +31,20 @@ fn quick_suite() -> &'static Path {
     })
 }
 
-/// A suite of the named quick cases only.
+/// A suite of the named quick cases only; an ensemble case cut to 4 members of 1000
+/// steps, to keep the test quick.
 fn some_cases(tag: &str, names: &[&str]) -> PathBuf {
     let d = scratch(tag);
     let list: Vec<_> = cases::quick()
         .into_iter()
         .filter(|c| names.contains(&c.name))
+        .map(|mut c| {
+            if c.members > 0 {
+                c.members = 4;
+                c.scene.run.steps = Some(1000);
+            }
+            c
+        })
         .collect();
     suite::write(&d, &list, true).unwrap();
     d
@@ -45,7 +53,7 @@ fn some_cases(tag: &str, names: &[&str]) -> PathBuf {
 fn spec(precision: Precision) -> CheckSpec {
     CheckSpec {
         precision,
-        bound: BoundSpec::default(),
+        bound: BoundSpec::for_precision(precision),
         alpha: 0.01,
     }
 }
@@ -107,7 +115,10 @@ fn the_all_rule_fails_l1_where_an_atom_has_two_overstretched_bonds() {
 fn honest_f64_ports_built_differently_stay_inside_the_l1_bound() {
     // Perturbed at f64 round-off with seeds the bound runs do not use: an honest f64
     // port whose sums round differently.
-    let dir = some_cases("f64-other", &["thermal-block", "stiff", "small-impact", "headon-10"]);
+    let dir = some_cases(
+        "f64-other",
+        &["thermal-block", "stiff", "small-impact", "headon-10"],
+    );
     let out = scratch("f64-other-port");
     custom_port(&dir, &out, |_| Precision::F64.perturbation(99));
     let r = check(&dir, &out, &spec(Precision::F64)).unwrap();
@@ -138,7 +149,10 @@ fn the_f32_port_passes_l2_fails_l1_and_a_dt_one_percent_off_fails_l2() {
     assert!((0.05..1.0).contains(&worst), "{worst}");
     // declared f64 it fails L1 at the first dump step after step 0
     let r = check(&dir, &out, &spec(Precision::F64)).unwrap();
-    assert_eq!(verdict(&r, "thermal-block", "L1"), ("FAIL", "step 50 (position)"));
+    assert_eq!(
+        verdict(&r, "thermal-block", "L1"),
+        ("FAIL", "step 50 (position)")
+    );
     // an f64 port with dt 1 % off fails even the f32 bound
     let wrong = scratch("dt-port");
     custom_port(&dir, &wrong, |s| {
@@ -179,7 +193,10 @@ fn bad_port_folders_are_refused_with_exit_code_2_and_no_report() {
     let cases: [(String, &str); 4] = [
         (String::new(), "missing"),
         // the last frame dropped
-        (frames[..frames.len() - 1].join("ITEM: TIMESTEP\n"), "frames at steps 0, 5, …, 145"),
+        (
+            frames[..frames.len() - 1].join("ITEM: TIMESTEP\n"),
+            "frames at steps 0, 5, …, 145",
+        ),
         // an atom fewer in the last frame
         (
             good.replacen("NUMBER OF ATOMS\n5\n", "NUMBER OF ATOMS\n4\n", 1)
@@ -190,7 +207,14 @@ fn bad_port_folders_are_refused_with_exit_code_2_and_no_report() {
                 .join("\n"),
             "has 4 atoms, the case has 5",
         ),
-        (good.replacen("ITEM: ATOMS id type x y z vx vy vz\n1 1 0", "ITEM: ATOMS id type x y z vx vy vz\n1 1 x", 1), "is not a number"),
+        (
+            good.replacen(
+                "ITEM: ATOMS id type x y z vx vy vz\n1 1 0",
+                "ITEM: ATOMS id type x y z vx vy vz\n1 1 x",
+                1,
+            ),
+            "is not a number",
+        ),
     ];
     for (text, want) in cases {
         if text.is_empty() {
@@ -200,14 +224,20 @@ fn bad_port_folders_are_refused_with_exit_code_2_and_no_report() {
         }
         let (code, err) = cli_check(&dir, &out);
         assert_eq!(code, 2, "{want}: {err}");
-        assert!(err.contains(want) && err.lines().count() == 1, "{want}: {err}");
+        assert!(
+            err.contains(want) && err.lines().count() == 1,
+            "{want}: {err}"
+        );
         assert!(!out.join("conformance.tsv").exists());
     }
     std::fs::write(&dump, &good).unwrap();
     std::fs::write(out.join("star/energies.tsv"), "step kinetic\n0 1\n").unwrap();
     let (code, err) = cli_check(&dir, &out);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("star/energies.tsv:1: the header must be"), "{err}");
+    assert!(
+        err.contains("star/energies.tsv:1: the header must be"),
+        "{err}"
+    );
     let (code, err) = cli_check(&out, &out);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("suite.toml"), "{err}");

@@ -134,7 +134,7 @@ pub fn all() -> Vec<Case> {
             description: "a sphere of 5 lattice spacings into a 12×12×3 plate at 8 σ/τ with breaking; members differ in the thermal seed",
             scene: scene(
                 "small-impact",
-                "seed = 7\n[material]\nkappa = 100.0\n[breaking]\nr_cut = 1.5\nrule = \"lammps\"\n[run]\ndt = 0.002\nsteps = 1500\nthermo_every = 10\ndump_every = 50\ncheckpoint_every = 0\n[[body]]\nname = \"plate\"\nshape = { kind = \"block\", nx = 12, ny = 12, nz = 3 }\ntemperature = 0.001\n[[body]]\nname = \"projectile\"\nshape = { kind = \"sphere\", diameter = 5.0 }\ncenter = [0.0, 0.0, 5.5]\nvelocity = [0.0, 0.0, -8.0]\ntemperature = 0.001\n",
+                "seed = 7\n[material]\nkappa = 100.0\n[breaking]\nr_cut = 1.5\nrule = \"lammps\"\n[run]\ndt = 0.002\nsteps = 8000\nthermo_every = 20\ndump_every = 100\ncheckpoint_every = 0\n[[body]]\nname = \"plate\"\nshape = { kind = \"block\", nx = 12, ny = 12, nz = 3 }\ntemperature = 0.001\n[[body]]\nname = \"projectile\"\nshape = { kind = \"sphere\", diameter = 5.0 }\ncenter = [0.0, 0.0, 5.5]\nvelocity = [0.0, 0.0, -8.0]\ntemperature = 0.001\n",
             ),
             members: 40,
             levels: ENSEMBLE,
@@ -152,8 +152,8 @@ pub fn all() -> Vec<Case> {
     ]
 }
 
-/// The quick subset: every case but the default impact, the small impact with 12
-/// members.
+/// The quick subset: every case but the default impact; the small impact with 12
+/// members of half its length (8 τ, inside its f64 horizon).
 pub fn quick() -> Vec<Case> {
     all()
         .into_iter()
@@ -161,6 +161,7 @@ pub fn quick() -> Vec<Case> {
         .map(|mut c| {
             if c.members > 0 {
                 c.members = 12;
+                c.scene.run.steps = c.scene.run.steps.map(|n| n / 2);
             }
             c
         })

@@ -72,6 +72,9 @@ pub struct Report {
     pub tests: Vec<Test>,
     /// Per case, `(step, max(|Δx|/B_x, |Δv|/B_v))` over the judged steps.
     pub ratios: Vec<(String, Vec<(u64, f64)>)>,
+    /// Per case, the table `CASE/trajectory.tsv`: step, the port's |Δx| and |Δv|, the
+    /// bound runs' divergence and the bound.
+    pub trajectories: Vec<(String, String)>,
 }
 
 impl Report {
@@ -105,7 +108,8 @@ pub fn check(dir: &Path, port_dir: &Path, spec: &CheckSpec) -> Result<Report, Er
         .map(|(c, (scenes, ports))| judge_case(dir, c, scenes, ports, spec))
         .collect::<Result<Vec<_>, Error>>()?;
     let mut report = Report::default();
-    for (rows, tests, ratios) in judged {
+    for (rows, tests, ratios, table) in judged {
+        report.trajectories.push((ratios.0.clone(), table));
         report.rows.extend(rows);
         report.tests.extend(tests);
         report.ratios.push(ratios);
@@ -258,7 +262,7 @@ fn read_bonds(p: &Path, n: usize) -> Result<Vec<[u64; 2]>, Error> {
     Ok(bonds)
 }
 
-type Judged = (Vec<Row>, Vec<Test>, (String, Vec<(u64, f64)>));
+type Judged = (Vec<Row>, Vec<Test>, (String, Vec<(u64, f64)>), String);
 
 /// Judge one case: its trajectory level at the declared precision on the single run (or
 /// member 0), and L3 over the members.
@@ -322,7 +326,14 @@ fn judge_case(
         rows.push(row);
         tests = t;
     }
-    Ok((rows, tests, (c.name.clone(), ratios)))
+    let mut table = String::from("step\tdx\tdv\trun_dx\trun_dv\tbound_dx\tbound_dv\n");
+    for (k, p) in err.iter().enumerate() {
+        table += &format!(
+            "{}\t{:.3e}\t{:.3e}\t{:.3e}\t{:.3e}\t{:.3e}\t{:.3e}\n",
+            p.step, p.dx, p.dv, bound.ex[k], bound.ev[k], bound.bx[k], bound.bv[k]
+        );
+    }
+    Ok((rows, tests, (c.name.clone(), ratios), table))
 }
 
 fn trajectory_row(
@@ -581,6 +592,11 @@ fn write_report(port_dir: &Path, r: &Report) -> Result<(), Error> {
             "{}\t{}\t{}\t{}\t{}\n",
             row.case, row.level, row.verdict, row.first, row.detail
         );
+    }
+    for (case, table) in &r.trajectories {
+        let d = port_dir.join(case);
+        std::fs::create_dir_all(&d).map_err(|e| Error::io(&d, e))?;
+        atomic::write(&d.join("trajectory.tsv"), table.as_bytes())?;
     }
     atomic::write(&port_dir.join("conformance.tsv"), t.as_bytes())?;
     let mut t = String::from("case\tobservable\ttest\tp\trejected\n");

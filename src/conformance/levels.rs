@@ -43,11 +43,16 @@ pub struct BoundSpec {
     pub horizon_sigma: f64,
 }
 
-impl Default for BoundSpec {
-    /// c = 10, R = 4, horizon at 0.1 σ; docs/ports.md gives the measurements behind c.
-    fn default() -> Self {
+impl BoundSpec {
+    /// The measured defaults at `precision`: R = 4 runs, horizon at 0.1 σ, c = 10 at
+    /// f64 and mixed (velocity round-off), c = 2 at f32 (the storage bias already grows
+    /// linearly, the worst case); docs/ports.md gives the measurements behind c.
+    pub fn for_precision(precision: Precision) -> Self {
         BoundSpec {
-            factor: 10.0,
+            factor: match precision {
+                Precision::F32 => 2.0,
+                Precision::F64 | Precision::Mixed => 10.0,
+            },
             runs: 4,
             horizon_sigma: 0.1,
         }

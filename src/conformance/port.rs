@@ -57,12 +57,18 @@ pub enum Perturbation {
     },
     /// Every velocity component `v ← v + u·ξ·Δv`, Δv the step's change of it: the force
     /// (hence the increment) carries the round-off, the state does not.
-    Increment { u: f64, seed: u64 },
+    Increment {
+        u: f64,
+        seed: u64,
+    },
     /// Every position and velocity component `c ← c·(1 + u·ξ_c)`, ξ_c uniform in
     /// [−1, 1] drawn once per component for the whole run: storage rounding with a bias
     /// that never averages out, so the error it seeds grows linearly — the worst case of
     /// storing the state at unit round-off u.
-    Storage { u: f64, seed: u64 },
+    Storage {
+        u: f64,
+        seed: u64,
+    },
 }
 
 /// Run `scene` as `variant` with `perturbation`, keeping a frame at every dump step and

@@ -344,7 +344,7 @@ fn trajectory_row(
     spec: &CheckSpec,
 ) -> Row {
     let horizon = b.horizon.map_or("beyond the run".into(), |h| {
-        format!("step {h} (t = {} τ)", h as f64 * c.dt)
+        format!("step {h} (t = {:.4} τ)", h as f64 * c.dt)
     });
     Row {
         case: c.name.clone(),
@@ -619,7 +619,8 @@ fn write_report(port_dir: &Path, r: &Report) -> Result<(), Error> {
         [100, 60, 20],
         [0, 0, 0],
     ];
-    let series: Vec<(Vec<(u64, f64)>, [u8; 3])> = r
+    type Line = (Vec<(u64, f64)>, [u8; 3]);
+    let series: Vec<Line> = r
         .ratios
         .iter()
         .enumerate()

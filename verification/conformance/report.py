@@ -1,0 +1,202 @@
+#!/usr/bin/env python3
+"""REPORT.md of verification/conformance/prove.sh, from the files it leaves in WORK:
+ports.tsv, per port conformance.tsv, conformance-l3.tsv and check.rc, the repeats'
+checks and timings.tsv. Every number printed is read from those files.
+
+    python3 verification/conformance/report.py WORK REPEATS > verification/conformance/REPORT.md
+"""
+
+import csv
+import math
+import os
+import re
+import sys
+import tomllib
+
+LEVELS = ["L1", "L2", "L3"]
+# The earliest level that can see each wrong port's fault, and why. A trajectory fault is
+# visible to L1 (an f64 port is judged there); unshifted LJ leaves every force, so every
+# trajectory, unchanged and shows only in the contact energy, which L3 compares.
+EARLIEST = {
+    "lammps-wrong-a": ("L1", "bonded pairs lose their contact force: trajectories part"),
+    "lammps-wrong-b": ("L1", "a compressed bond pushes back: trajectories part"),
+    "lammps-wrong-c": ("L3", "forces unchanged (the shift is a constant per pair); only the contact energy differs"),
+    "lammps-wrong-d": ("L1", "bonds break at another length: trajectories part where a bond nears r_cut"),
+    "lammps-wrong-e": ("L1", "the dump step n is at time 1.01·n·dt: positions part from step 1"),
+    "lammps-wrong-f": ("L1", "accelerations 1 % low: positions part from step 1"),
+    "hvi-all-rule": ("L1", "ties break in one step instead of successive steps (chain3, star)"),
+}
+
+
+def table(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f, delimiter="\t"))
+
+
+def read(path):
+    with open(path) as f:
+        return f.read()
+
+
+def short(row):
+    """The numbers of a conformance.tsv row worth a table cell."""
+    d = row["detail"]
+    if row["level"] == "L3":
+        m = re.search(r"smallest p = (\S+) \(([^)]*)\); (\d+) rejected", d)
+        n = re.match(r"(\d+) tests, (\d+) members", d)
+        return f"{n[1]} tests, {n[2]}+{n[2]} members, min p {m[1]} ({m[2]}), {m[3]} rejected" if m and n else d
+    m = re.search(r"horizon (.*?); (\d+) dump steps judged to step (\d+); worst \|Δ\|/bound (\S+) at step (\d+)", d)
+    return f"worst \\|Δ\\|/bound {m[4]} at step {m[5]}, judged to step {m[3]} (horizon {m[1]})" if m else d
+
+
+def levels_of(rows):
+    """Per level: (applicable, failing cases with their first failure)."""
+    out = {}
+    for lv in LEVELS:
+        app = [r for r in rows if r["level"] == lv and r["verdict"] != "n/a"]
+        bad = [r for r in app if r["verdict"] == "FAIL"]
+        out[lv] = (app, bad)
+    return out
+
+
+def cell(app, bad):
+    if not app:
+        return "n/a"
+    if not bad:
+        return f"pass ({len(app)}/{len(app)})"
+    first = bad[0]
+    return f"**FAIL** {len(bad)}/{len(app)}: {first['case']} {first['first_failure']}"
+
+
+def main(work, repeats):
+    suite = tomllib.loads(read(os.path.join(work, "suite", "suite.toml")))
+    cases = {c: tomllib.loads(read(os.path.join(work, "suite", c, "case.toml"))) for c in suite["cases"]}
+    ports = table(os.path.join(work, "ports.tsv"))
+    timings = {r["step"]: int(r["seconds"]) for r in table(os.path.join(work, "timings.tsv"))}
+    out = []
+    say = out.append
+    say("# Conformance kit proven on real ports")
+    say("")
+    say("Written by `verification/conformance/prove.sh` (this file is generated: every number below is read")
+    say(f"from the files the script leaves in `{work}/`). Suite: `hvi-dem conformance write --quick`, ")
+    say(f"{len(cases)} cases, {sum(max(c['members'], 1) for c in cases.values())} runs; the full suite's")
+    say("default impact (8 members of 16,736 particles) is not run here, to keep the script under 20 minutes")
+    say(f"(this run: {timings['total']} s on the 2-core machine).")
+    say("")
+    say("Ports: LAMMPS runs `verification/conformance/run-lammps.sh SUITE PORT [-- launcher/lmp args]`; the wrong")
+    say("LAMMPS decks come from `verification/conformance/wrong-ports.sh`; hvi-dem's ports from")
+    say("`hvi-dem conformance port SUITE PORT --variant f32|all-rule`. Each is judged by")
+    say("`hvi-dem conformance check SUITE PORT --precision P` (defaults: bound factor, perturbed runs, α = 0.01).")
+    say("")
+    say("## Verdicts")
+    say("")
+    say("Per level: pass (cases passing / applicable) or FAIL with the first failing case and its first failing")
+    say("step or test. *Wanted*: honest ports pass every applicable level (exit 0); a wrong port fails (exit 1) and")
+    say("its earliest failing level is the earliest that can see the fault.")
+    say("")
+    say("| port | precision | exit | L1 | L2 | L3 | earliest failing level | wanted | met |")
+    say("|---|---|---|---|---|---|---|---|---|")
+    met_all = True
+    details = {}
+    for p in ports:
+        name = p["port"]
+        d = os.path.join(work, name)
+        rc = int(read(os.path.join(d, "check.rc")).strip())
+        rows = table(os.path.join(d, "conformance.tsv"))
+        details[name] = rows
+        lv = levels_of(rows)
+        failing = [l for l in LEVELS if lv[l][1]]
+        earliest = failing[0] if failing else "none"
+        if p["expect"] == "pass":
+            wanted = "exit 0"
+            met = rc == 0
+        else:
+            want, _ = EARLIEST[name]
+            wanted = f"exit 1, {want}"
+            met = rc == 1 and earliest == want
+        met_all &= met
+        say(f"| {name}: {p['description']} | {p['precision']} | {rc} | " + " | ".join(cell(*lv[l]) for l in LEVELS)
+            + f" | {earliest} | {wanted} | {'yes' if met else '**no**'} |")
+    say("")
+    say(f"All wanted verdicts met: **{'yes' if met_all else 'no'}**.")
+    say("")
+    say("Why each wrong port's earliest level is the one wanted:")
+    say("")
+    for name, (lvl, why) in EARLIEST.items():
+        changed = ""
+        w = os.path.join(work, name, "wrong.txt")
+        if os.path.exists(w):
+            changed = " Decks changed: " + read(w).splitlines()[1].split(":", 1)[1].strip() + "."
+        say(f"- {name}: {lvl}: {why}.{changed}")
+    say("")
+    say("## Per port and case")
+    say("")
+    for p in ports:
+        name = p["port"]
+        say(f"### {name}")
+        say("")
+        say("| case | level | verdict | first failing step or test | numbers |")
+        say("|---|---|---|---|---|")
+        for r in details[name]:
+            if r["verdict"] == "n/a":
+                continue
+            v = "**FAIL**" if r["verdict"] == "FAIL" else r["verdict"]
+            say(f"| {r['case']} | {r['level']} | {v} | {r['first_failure']} | {short(r)} |")
+        tests = table(os.path.join(work, name, "conformance-l3.tsv"))
+        if tests:
+            low = sorted(tests, key=lambda t: float(t["p"]))
+            shown = [t for t in low if t["rejected"] == "true"] or low[:3]
+            say("")
+            say(f"L3 p-values ({len(tests)} tests in `{name}/conformance-l3.tsv`); "
+                + ("the rejected ones: " if shown[0]["rejected"] == "true" else "the three smallest: ")
+                + ", ".join(f"{t['case']} {t['observable']} {t['test']} p = {t['p']}" for t in shown[:12])
+                + (f" … ({len(shown)} in all)" if len(shown) > 12 else ""))
+        say("")
+    say("## False alarms of honest ports over repeated ensembles")
+    say("")
+    ens = [c for c, v in cases.items() if v["members"] > 0]
+    say(f"{repeats} further ensembles of {', '.join(ens)} (member seeds, and with them the seeds of hvi-dem's")
+    say("reference ensemble, shifted by 1000·r for repeat r = 1..N), each run by honest LAMMPS (serial, f64) and the")
+    say("honest hvi-dem f32-storage port (f32), each checked; every FAIL is a false alarm.")
+    say("")
+    say("| port | checks (N) | L1/L2 trajectory FAILs | L3 FAILs (family-wise, Holm α = 0.01) | raw p < 0.05 | raw p < 0.01 |")
+    say("|---|---|---|---|---|---|")
+    for port in ["lammps-serial", "hvi-f32"]:
+        traj = l3 = n = 0
+        ps = []
+        for r in range(1, repeats + 1):
+            d = os.path.join(work, f"repeat-{r}", port)
+            if not os.path.exists(os.path.join(d, "conformance.tsv")):
+                continue
+            n += 1
+            rows = table(os.path.join(d, "conformance.tsv"))
+            traj += any(x["verdict"] == "FAIL" and x["level"] != "L3" for x in rows)
+            l3 += any(x["verdict"] == "FAIL" and x["level"] == "L3" for x in rows)
+            ps += [float(t["p"]) for t in table(os.path.join(d, "conformance-l3.tsv"))]
+        m = len(ps)
+        frac = lambda a: f"{sum(p < a for p in ps)}/{m} = {sum(p < a for p in ps) / max(m, 1):.3f}"
+        say(f"| {port} | {n} | {traj}/{n} | {l3}/{n} | {frac(0.05)} | {frac(0.01)} |")
+    say("")
+    say("With N checks and no false alarm the 95 % upper bound on the family-wise rate is 1 − 0.05^(1/N)")
+    say(f"({1 - 0.05 ** (1 / max(repeats, 1)):.2f} for N = {repeats}); the raw p-value fractions are the per-test rate")
+    say("(a calibrated test gives about 0.05 and 0.01; the tests of one check share members, so they are not")
+    say("independent, and Welch's t on 12 members is only approximately calibrated).")
+    say("")
+    say("## Run time")
+    say("")
+    say("| step | s |")
+    say("|---|---|")
+    for k, v in timings.items():
+        if not k.startswith("repeat"):
+            say(f"| {k} | {v} |")
+    rep = [v for k, v in timings.items() if k.startswith("repeat")]
+    if rep:
+        say(f"| {repeats} repeats (runs, without their checks) | {sum(rep)} |")
+    print("\n".join(out))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        print("usage: report.py WORK REPEATS", file=sys.stderr)
+        sys.exit(2)
+    main(sys.argv[1], int(sys.argv[2]))

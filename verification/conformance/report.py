@@ -38,6 +38,27 @@ def read(path):
         return f.read()
 
 
+def frames(path):
+    """step -> {id: (x, y, z)} of a LAMMPS text dump `id type x y z ...`."""
+    out = {}
+    for block in read(path).split("ITEM: TIMESTEP\n")[1:]:
+        t = block.splitlines()
+        start = next(i for i, ln in enumerate(t) if ln.startswith("ITEM: ATOMS")) + 1
+        out[int(t[0])] = {int(w[0]): tuple(map(float, w[2:5])) for w in (ln.split() for ln in t[start:])}
+    return out
+
+
+def apart(a, b):
+    """First dump step where two runs differ at all, and the largest |Δx| over the run."""
+    first, most = None, 0.0
+    for step in sorted(a):
+        d = max(abs(p - q) for i, x in a[step].items() for p, q in zip(x, b[step][i]))
+        if d > 0 and first is None:
+            first = step
+        most = max(most, d)
+    return first, most
+
+
 def short(row):
     """The numbers of a conformance.tsv row worth a table cell."""
     d = row["detail"]
@@ -152,6 +173,26 @@ def main(work, repeats):
                 + ", ".join(f"{t['case']} {t['observable']} {t['test']} p = {t['p']}" for t in shown[:12])
                 + (f" … ({len(shown)} in all)" if len(shown) > 12 else ""))
         say("")
+    say("## Honest parallel LAMMPS against serial LAMMPS")
+    say("")
+    say("Read from the ports' dumps (member 0 of ensemble cases): the first dump step where the run differs from")
+    say("serial LAMMPS at all, and the largest |Δx| (σ) over the run. Rounding differences start at ~1e-14 and")
+    say("grow; where two bonds are exactly equally long, the order of LAMMPS's bond list decides which breaks")
+    say("first, and on 2 MPI ranks that order follows the domain decomposition, so the run can take the mirror")
+    say("image of the serial one (chain3 if it differs from the break step on). The verdict table shows whether")
+    say("L1's measured bound admits it.")
+    say("")
+    say("| case | " + " | ".join(f"{p} first step, max \\|Δx\\|" for p in ("lammps-mpi2", "lammps-omp2")) + " |")
+    say("|---|---|---|")
+    for c, v in cases.items():
+        run = c if v["members"] == 0 else f"{c}/member-0"
+        serial = frames(os.path.join(work, "lammps-serial", run, "dump.lammpstrj"))
+        cells = []
+        for p in ("lammps-mpi2", "lammps-omp2"):
+            first, most = apart(serial, frames(os.path.join(work, p, run, "dump.lammpstrj")))
+            cells.append("identical" if first is None else f"step {first}, {most:.2e}")
+        say(f"| {c} | " + " | ".join(cells) + " |")
+    say("")
     say("## False alarms of honest ports over repeated ensembles")
     say("")
     ens = [c for c, v in cases.items() if v["members"] > 0]

@@ -54,16 +54,18 @@ fi
 mapfile -t runs < <(python3 "$here/lammps_port.py" runs "$suite") || exit 2
 mkdir -p "$port"
 
-one() {  # one run folder: prepare, run, convert
+one() {  # one run folder: prepare, run, convert; a failed run keeps its log, not its port files
   local run=$1 out=$port/$1
   rm -rf "$out"
   python3 "$here/lammps_port.py" prepare "$suite" "$run" "$out" || return 2
   if ! (cd "$out" && "${launcher[@]}" "$lmp" "${lmpargs[@]}" -in in.lammps -log log.lammps -screen none > lmp.out 2>&1); then
     echo "run-lammps.sh: LAMMPS failed in $out; last lines of its log:" >&2
     tail -n 5 "$out/log.lammps" "$out/lmp.out" 2>/dev/null | sed 's/^/    /' >&2
+    rm -f "$out/dump.lammpstrj"
     return 1
   fi
-  python3 "$here/lammps_port.py" convert "$suite" "$run" "$out" || return 2
+  python3 "$here/lammps_port.py" convert "$suite" "$run" "$out" ||
+    { rm -f "$out/dump.lammpstrj" "$out/energies.tsv" "$out/bonds.tsv"; return 2; }
   rm -f "$out/lmp.out"
 }
 

@@ -619,22 +619,24 @@ fn write_report(port_dir: &Path, r: &Report) -> Result<(), Error> {
         [100, 60, 20],
         [0, 0, 0],
     ];
-    type Line = (Vec<(u64, f64)>, [u8; 3]);
+    type Line<'a> = (Vec<(u64, f64)>, [u8; 3], &'a str);
     let series: Vec<Line> = r
         .ratios
         .iter()
         .enumerate()
-        .map(|(k, (_, pts))| {
+        .map(|(k, (case, pts))| {
             let last = pts.last().map_or(1, |p| p.0).max(1) as f64;
             let scaled = pts
                 .iter()
                 .map(|&(s, v)| ((1000.0 * s as f64 / last).round() as u64, v))
                 .collect();
-            (scaled, palette[k % palette.len()])
+            (scaled, palette[k % palette.len()], case.as_str())
         })
         .collect();
-    let refs: Vec<crate::compare::Series> =
-        series.iter().map(|(s, c)| (s.as_slice(), *c)).collect();
+    let refs: Vec<crate::compare::Series> = series
+        .iter()
+        .map(|(s, c, label)| (s.as_slice(), *c, *label))
+        .collect();
     crate::compare::plot_png(&port_dir.join("conformance.png"), &refs)?;
     Ok(())
 }

@@ -445,20 +445,24 @@ fn observables(
 }
 
 /// hvi-dem's own ensemble of case `c` (seeds offset by [`REFERENCE_SEEDS`]), from the
-/// cache `DIR/CASE/reference-l3.json` when it is there for this version and size.
+/// cache `DIR/CASE/reference-l3.json` when it was made by this version, for this member
+/// count and from this very scene (member 0's, seed included): a suite edited or reseeded
+/// after the cache was written gets a fresh ensemble.
 fn reference_ensemble(dir: &Path, c: &CaseFile, scene: &Scene) -> Result<Vec<Observables>, Error> {
     #[derive(Serialize, Deserialize)]
     struct Cache {
         version: String,
         members: usize,
+        scene: String,
         observables: Vec<Observables>,
     }
     let path: PathBuf = dir.join(&c.name).join("reference-l3.json");
     let version = env!("CARGO_PKG_VERSION").to_string();
+    let made_from = scene.to_toml();
     if let Some(cache) = std::fs::read_to_string(&path)
         .ok()
         .and_then(|t| serde_json::from_str::<Cache>(&t).ok())
-        .filter(|k| k.version == version && k.members == c.members)
+        .filter(|k| k.version == version && k.members == c.members && k.scene == made_from)
     {
         return Ok(cache.observables);
     }
@@ -482,6 +486,7 @@ fn reference_ensemble(dir: &Path, c: &CaseFile, scene: &Scene) -> Result<Vec<Obs
     let cache = Cache {
         version,
         members: c.members,
+        scene: made_from,
         observables,
     };
     let text = serde_json::to_string(&cache).expect("observables serialise");

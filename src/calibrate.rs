@@ -5,7 +5,9 @@
 //! name = "al-6.5"
 //! base = "../scenes/default.toml"    # optional, relative to this file; default scene
 //! threads = 2
-//! max_runs = 16                      # hard budget of impact runs
+//! max_runs = 16                      # hard budget of parameter sets evaluated
+//! seeds = 2                          # optional: each set is the mean over seeds 1..=2
+//!                                    # (or a list); default the base scene's seed
 //! [reference]                        # the reference impact (sweep point fields)
 //! t_over_d = 0.41
 //! v0_km_s = 6.5
@@ -16,8 +18,13 @@
 //! kappa = [25.0, 400.0]
 //! r_cut = [1.15, 1.8]
 //! ```
-//! Observables: `v_a_over_v0`, `v_cm_over_v0`, `ratio` (L_a/L_r), `l_a_over_d`,
-//! `l_r_over_d`, `projectile_largest_fraction`, `projectile_degree`.
+//! Observables: any of [`crate::analysis::OBSERVABLES`] (`v_a_over_v0`, `v_cm_over_v0`,
+//! `ratio` (L_a/L_r), `l_a_over_d`, `l_r_over_d`, `projectile_largest_fraction`,
+//! `projectile_degree`, …); with seeds, the observed value is the ensemble mean.
+//!
+//! Bounds are checked before anything runs: r_cut's lower bound must exceed r_eq (a bond
+//! born at r_eq would break at once), ε and κ must be > 0, and the reference's t/D must
+//! give at least one plate layer; a t/D whole layers honour only approximately is noted.
 //!
 //! The misfit is `Σ ((obs − target)/target)²`. The search works in the unit cube of the
 //! bounds (logarithmic for ε and κ, linear for r_cut): first the cube's centre and the
@@ -35,10 +42,11 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use serde::Deserialize;
 
-use crate::analysis::Analysis;
+use crate::analysis::stats::Stat;
+use crate::analysis::{Analysis, Impact, OBSERVABLES};
 use crate::error::Error;
 use crate::scene::Scene;
-use crate::sweep::{point_scene, run_point, Outcome, Point};
+use crate::sweep::{check, cost, point_scene, run_point, Point, Seeds};
 
 /// A calibration file.
 #[derive(Debug, Clone, Deserialize)]
@@ -50,6 +58,9 @@ pub struct CalibrationSpec {
     #[serde(default)]
     pub threads: Option<usize>,
     pub max_runs: usize,
+    /// Seeds of each evaluation's ensemble; default the base scene's seed.
+    #[serde(default)]
+    pub seeds: Option<Seeds>,
     #[serde(default)]
     pub reference: Reference,
     pub target: BTreeMap<String, f64>,
@@ -66,39 +77,14 @@ pub struct Reference {
     pub diameter: Option<f64>,
 }
 
-/// The observables a target may name.
-pub const OBSERVABLES: [&str; 7] = [
-    "v_a_over_v0",
-    "v_cm_over_v0",
-    "ratio",
-    "l_a_over_d",
-    "l_r_over_d",
-    "projectile_largest_fraction",
-    "projectile_degree",
-];
-
-/// Value of observable `name` in `a` (NaN without a cloud).
-pub fn observable(a: &Analysis, name: &str) -> f64 {
-    let c = a.cloud;
-    let g = |f: fn(&crate::analysis::Cloud) -> f64| c.as_ref().map_or(f64::NAN, f);
-    match name {
-        "v_a_over_v0" => g(|c| c.v_a_over_v0),
-        "v_cm_over_v0" => g(|c| c.v_cm_over_v0),
-        "ratio" => g(|c| c.ratio),
-        "l_a_over_d" => g(|c| c.l_a_over_d),
-        "l_r_over_d" => g(|c| c.l_r_over_d),
-        "projectile_largest_fraction" => a.projectile.largest_fraction,
-        "projectile_degree" => a.projectile.degree,
-        _ => f64::NAN,
-    }
-}
-
 /// One evaluated parameter set.
 #[derive(Debug, Clone)]
 pub struct Evaluation {
     pub params: BTreeMap<String, f64>,
     pub observed: BTreeMap<String, f64>,
     pub misfit: f64,
+    /// Standard error of each observed ensemble mean (NaN with one seed).
+    pub observed_se: BTreeMap<String, f64>,
     pub wall_seconds: f64,
 }
 
@@ -129,18 +115,116 @@ impl CalibrationSpec {
         if spec.bounds.is_empty() {
             return bad("[bounds] is empty: give epsilon, kappa or r_cut = [low, high]".into());
         }
-        for (k, [lo, hi]) in &spec.bounds {
+        let base = Scene::base_of(path, spec.base.as_deref())?;
+        spec.check(&base)
+            .map_err(|e| Error::Input(format!("{shown}: {e}")))?;
+        Ok((spec, base))
+    }
+
+    /// Bounds, seeds and the reference impact against `base`; the error names the field.
+    fn check(&self, base: &Scene) -> Result<(), Error> {
+        let r_eq = base.material.r_eq();
+        for (k, [lo, hi]) in &self.bounds {
+            let f = format!("bounds.{k}");
             if !["epsilon", "kappa", "r_cut"].contains(&k.as_str()) {
-                return bad(format!(
-                    "bounds.{k}: only epsilon, kappa and r_cut are fitted"
-                ));
+                return Err(Error::field(f, "only epsilon, kappa and r_cut are fitted"));
             }
             if !(lo.is_finite() && hi.is_finite() && *lo > 0.0 && lo < hi) {
-                return bad(format!("bounds.{k} = [{lo}, {hi}]: need 0 < low < high"));
+                return Err(Error::field(
+                    f,
+                    format!("= [{lo}, {hi}]: need 0 < low < high"),
+                ));
+            }
+            if k == "r_cut" && *lo <= r_eq {
+                return Err(Error::field(
+                    f,
+                    format!(
+                        "= [{lo}, {hi}]: low must be > r_eq = 2^(1/6)·σ = {r_eq:.6} (a bond born at r_eq would break at once); use e.g. [{:.4}, {hi}]",
+                        r_eq + 0.01
+                    ),
+                ));
             }
         }
-        let base = Scene::base_of(path, spec.base.as_deref())?;
-        Ok((spec, base))
+        if self.bounds.contains_key("r_cut") && base.breaking.is_none() {
+            return Err(Error::field(
+                "bounds.r_cut",
+                "the base scene has no [breaking] section; add one or drop r_cut",
+            ));
+        }
+        if let Some(s) = &self.seeds {
+            s.list("seeds")?;
+        }
+        let r = &self.reference;
+        if r.v0.is_some() && r.v0_km_s.is_some() {
+            return Err(Error::field(
+                "reference",
+                "give v0 (σ/τ) or v0_km_s, not both",
+            ));
+        }
+        for (f, v) in [("reference.v0", r.v0), ("reference.v0_km_s", r.v0_km_s)] {
+            if let Some(v) = v {
+                check::positive(f, v)?;
+            }
+        }
+        if let Some(d) = r.diameter {
+            check::diameter("reference.diameter", d)?;
+        }
+        if let Some(t) = r.t_over_d {
+            check::layers("reference.t_over_d", t, self.reference_diameter(base)?)?;
+        }
+        self.reference_scene(base)?;
+        Ok(())
+    }
+
+    /// The reference projectile's diameter (lattice spacings).
+    fn reference_diameter(&self, base: &Scene) -> Result<f64, Error> {
+        match self.reference.diameter {
+            Some(d) => Ok(d),
+            None => Ok(Impact::of(base)?.diameter / base.material.r_eq()),
+        }
+    }
+
+    /// The reference impact at the centre of the bounds.
+    fn reference_scene(&self, base: &Scene) -> Result<Scene, Error> {
+        let centre = vec![0.5; self.bounds.len()];
+        point_scene(base, &self.point(&self.params(&centre)), "reference")
+    }
+
+    /// Notes for the user: a t/D honoured only approximately, ε and κ fitted together.
+    pub fn notes(&self, base: &Scene) -> Result<Vec<String>, Error> {
+        let mut out = Vec::new();
+        if let Some(t) = self.reference.t_over_d {
+            if let (_, Some(n)) =
+                check::layers("reference.t_over_d", t, self.reference_diameter(base)?)?
+            {
+                out.push(n);
+            }
+        }
+        if self.bounds.contains_key("epsilon") && self.bounds.contains_key("kappa") {
+            out.push("bounds: ε and κ fitted together are degenerate with speeds in km/s (only κ/ε matters); fit one of them".into());
+        }
+        Ok(out)
+    }
+
+    /// Seeds of each evaluation (None: the base scene's).
+    fn seed_list(&self) -> Vec<Option<u64>> {
+        match &self.seeds {
+            Some(s) => s
+                .list("seeds")
+                .expect("checked at load")
+                .into_iter()
+                .map(Some)
+                .collect(),
+            None => vec![None],
+        }
+    }
+
+    /// Impact runs at most (`max_runs` sets × seeds) and their `particles × steps` (each
+    /// as the reference at the centre of the bounds).
+    pub fn cost(&self, base: &Scene) -> Result<(usize, f64, Scene), Error> {
+        let s = self.reference_scene(base)?;
+        let runs = self.max_runs * self.seed_list().len();
+        Ok((runs, runs as f64 * cost::atom_steps(&s)?, s))
     }
 
     fn names(&self) -> Vec<String> {
@@ -173,23 +257,34 @@ impl CalibrationSpec {
             epsilon: p.get("epsilon").copied(),
             kappa: p.get("kappa").copied(),
             r_cut: p.get("r_cut").copied(),
+            ..Default::default()
         }
     }
 
-    fn misfit(&self, a: &Analysis) -> (BTreeMap<String, f64>, f64) {
-        let mut obs = BTreeMap::new();
-        let mut m = 0.0;
+    /// Observed ensemble means, their standard errors, and the misfit against the
+    /// targets (10⁶ per observable the runs do not give).
+    fn misfit(&self, runs: &[Analysis]) -> Observed {
+        let mut o = Observed::default();
         for (k, t) in &self.target {
-            let o = observable(a, k);
-            m += if o.is_finite() {
-                ((o - t) / t).powi(2)
+            let st = Stat::of(runs.iter().map(|a| a.observable(k)));
+            o.misfit += if st.mean.is_finite() {
+                ((st.mean - t) / t).powi(2)
             } else {
                 1e6
             };
-            obs.insert(k.clone(), o);
+            o.mean.insert(k.clone(), st.mean);
+            o.se.insert(k.clone(), st.se);
         }
-        (obs, m)
+        o
     }
+}
+
+/// What one parameter set's ensemble gave.
+#[derive(Debug, Default)]
+struct Observed {
+    mean: BTreeMap<String, f64>,
+    se: BTreeMap<String, f64>,
+    misfit: f64,
 }
 
 /// Run the calibration into `out`; evaluations in run order.
@@ -223,16 +318,28 @@ pub fn calibrate(
                         .map(|(k, v)| format!("{k}{v:.6}"))
                         .collect::<Vec<_>>()
                         .join("_");
-                    let s = point_scene(base, &spec.point(&params), &name)?;
-                    let o: Outcome = run_point(&spec.point(&params), &s, &dir.join(&name))?;
-                    let (observed, misfit) = spec.misfit(&o.analysis);
+                    let mut runs = Vec::new();
+                    let mut wall_seconds = 0.0;
+                    for seed in spec.seed_list() {
+                        let p = Point {
+                            seed,
+                            ..spec.point(&params)
+                        };
+                        let tag = seed.map_or(name.clone(), |s| format!("{name}_seed{s}"));
+                        let s = point_scene(base, &p, &tag)?;
+                        let o = run_point(&p, &s, &dir.join(&tag))?;
+                        wall_seconds += o.wall_seconds;
+                        runs.push(o.analysis);
+                    }
+                    let o = spec.misfit(&runs);
                     Ok((
                         x.clone(),
                         Evaluation {
                             params,
-                            observed,
-                            misfit,
-                            wall_seconds: o.wall_seconds,
+                            observed: o.mean,
+                            observed_se: o.se,
+                            misfit: o.misfit,
+                            wall_seconds,
                         },
                     ))
                 })
@@ -298,13 +405,14 @@ fn write_table(path: &Path, spec: &CalibrationSpec, e: &[Evaluation]) -> Result<
     let targets: Vec<&String> = spec.target.keys().collect();
     let mut t = names.join(",");
     for k in &targets {
-        t += &format!(",{k},{k}_target");
+        t += &format!(",{k},{k}_se,{k}_target");
     }
     t += ",misfit,wall_seconds\n";
     for ev in e {
         let mut row: Vec<String> = names.iter().map(|k| format!("{}", ev.params[k])).collect();
         for k in &targets {
             row.push(format!("{}", ev.observed[*k]));
+            row.push(format!("{}", ev.observed_se[*k]));
             row.push(format!("{}", spec.target[*k]));
         }
         row.push(format!("{}", ev.misfit));

@@ -115,6 +115,9 @@ struct SweepArgs {
     /// Output folder [default: out/sweeps/NAME].
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Run a grid above 10¹⁰ atom-steps (particles × steps summed over its runs).
+    #[arg(long)]
+    large: bool,
 }
 
 #[derive(Args)]
@@ -124,6 +127,9 @@ struct CalibrateArgs {
     /// Output folder [default: out/calibrations/NAME].
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Run a calibration above 10¹⁰ atom-steps (particles × steps over its runs).
+    #[arg(long)]
+    large: bool,
 }
 
 #[derive(Args)]
@@ -231,35 +237,72 @@ fn cmd_analyze(a: AnalyzeArgs) -> Result<(), Error> {
 }
 
 fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
-    let (spec, base) = hvi_dem::sweep::SweepSpec::load(&a.sweep)?;
+    use hvi_dem::sweep::{cost, plan, run_plan, table, SweepSpec};
+    let (spec, base) = SweepSpec::load(&a.sweep)?;
     let out = a
         .out
         .unwrap_or_else(|| Path::new("out/sweeps").join(&spec.name));
-    let started = std::time::Instant::now();
-    let outcomes = hvi_dem::sweep::sweep(&spec, &base, &out)?;
-    say!("{}", hvi_dem::sweep::TABLE_HEADER);
-    for o in &outcomes {
-        say!("{}", hvi_dem::sweep::row(o));
+    for n in spec.notes(&base)? {
+        eprintln!("note: {n}");
     }
+    // Size and cost go to stderr before anything runs: stdout carries the table.
+    let plan = plan(&spec, &base, &out)?;
+    eprintln!(
+        "sweep {}: {}",
+        spec.name,
+        plan.describe(plan.measure_speed()?)
+    );
+    cost::check_budget(
+        &a.sweep.display().to_string(),
+        plan.atom_steps_to_run(),
+        a.large,
+    )?;
+    let started = std::time::Instant::now();
+    let outcomes = run_plan(&plan, &out)?;
+    say!("{}", table::header());
+    for o in &outcomes {
+        say!("{}", table::row(o));
+    }
+    let ran: Vec<_> = outcomes.iter().filter(|o| !o.resumed).collect();
+    let atom_steps: f64 = ran
+        .iter()
+        .map(|o| o.particles as f64 * o.scene.steps() as f64)
+        .sum();
+    let busy: f64 = ran.iter().map(|o| o.wall_seconds).sum();
     say!(
-        "{} points ({} resumed) in {:.1} s; table in {}",
+        "{} runs ({} resumed) in {:.1} s ({:.3e} atom-steps/s per run thread); tables in {} and {}",
         outcomes.len(),
         outcomes.iter().filter(|o| o.resumed).count(),
         started.elapsed().as_secs_f64(),
-        out.join("table.csv").display()
+        atom_steps / busy,
+        out.join("table.csv").display(),
+        out.join("ensemble.csv").display()
     );
     Ok(())
 }
 
 fn cmd_calibrate(a: CalibrateArgs) -> Result<(), Error> {
+    use hvi_dem::sweep::cost;
     let (spec, base) = hvi_dem::calibrate::CalibrationSpec::load(&a.spec)?;
     let out = a
         .out
         .unwrap_or_else(|| Path::new("out/calibrations").join(&spec.name));
+    for n in spec.notes(&base)? {
+        eprintln!("note: {n}");
+    }
+    let (runs, atom_steps, reference) = spec.cost(&base)?;
+    let speed = cost::measure_speed(&reference, reference.steps().min(50))?;
+    let threads = spec.threads.unwrap_or_else(rayon::current_num_threads);
+    eprintln!(
+        "calibration {}: at most {}",
+        spec.name,
+        cost::describe(runs, runs, atom_steps, speed, threads)
+    );
+    cost::check_budget(&a.spec.display().to_string(), atom_steps, a.large)?;
     let evals = hvi_dem::calibrate::calibrate(&spec, &base, &out)?;
     let best = hvi_dem::calibrate::best(&evals);
     say!(
-        "{} runs; best misfit Σ((obs − target)/target)² = {:.4e}",
+        "{} parameter sets; best misfit Σ((obs − target)/target)² = {:.4e}",
         evals.len(),
         best.misfit
     );
@@ -268,7 +311,11 @@ fn cmd_calibrate(a: CalibrateArgs) -> Result<(), Error> {
     }
     for (k, t) in &spec.target {
         let o = best.observed[k];
-        say!("  {k}: {o:.4} (target {t}, {:+.2}%)", 100.0 * (o - t) / t);
+        say!(
+            "  {k}: {o:.4} ± {:.4} (standard error) (target {t}, {:+.2}%)",
+            best.observed_se[k],
+            100.0 * (o - t) / t
+        );
     }
     say!("table in {}", out.join("calibration.csv").display());
     Ok(())

@@ -1,11 +1,14 @@
 //! Parameter sweeps: many impact runs that differ from one base scene in plate thickness,
-//! impact speed, material parameters or resolution, run in parallel and tabulated.
+//! impact speed, material parameters, resolution, run length or seed, run in parallel and
+//! tabulated per run and per ensemble.
 //!
 //! A sweep file (TOML):
 //! ```toml
 //! name = "fig5"
 //! base = "../scenes/default.toml"   # optional (relative to this file); default scene
 //! threads = 2                       # optional; default: all cores
+//! seeds = 4                         # optional: seeds 1..=4, or a list [11, 12]; default
+//!                                   # the base scene's seed
 //! [grid]                            # every list optional; points = their product
 //! t_over_d = [0.06, 0.12, 0.24]     # plate layers = round(t/D · diameter)
 //! v0_km_s = [6.7]                   # needs [units] in the base scene; or v0 (σ/τ)
@@ -13,13 +16,26 @@
 //! kappa = [100.0]
 //! r_cut = [1.5]
 //! diameter = [17.0]                 # projectile diameter (lattice spacings)
+//! travel_d = [2.7]                  # run length: distance v0 carries the projectile, in D
 //! ```
-//! Changing `diameter` scales the plate's diameter with it; the run's length scales with
-//! the time the projectile takes to cross its own diameter, `D/v0`, so every point is
-//! analysed at the same stage of the impact. The projectile keeps the base scene's gap to
-//! the plate. Point `k` runs into `OUT/points/pKKKK`; a point whose folder exists with the
-//! same scene is read back, not rerun, so an interrupted sweep resumes where it stopped.
-//! The table `OUT/table.csv` has one row per point.
+//! Changing `diameter` scales the plate's diameter with it; without `travel_d` the run's
+//! length scales with the time the projectile takes to cross its own diameter, `D/v0`, so
+//! every point is analysed at the same stage of the impact; with it the run lasts
+//! `round(travel_d · D / (v0 · dt))` steps. The projectile keeps the base scene's gap to
+//! the plate. Run `k` (points × seeds, seed fastest) goes into `OUT/points/pKKKK`; a run
+//! whose folder exists with the same scene is read back, not rerun, so an interrupted
+//! sweep resumes where it stopped. `OUT/table.csv` has one row per run,
+//! `OUT/ensemble.csv` one per point with every observable's mean, standard deviation and
+//! standard error over the seeds ([`table`]).
+//!
+//! Every value is checked before anything runs ([`check`]): an empty list, a value ≤ 0,
+//! a failure length at or below r_eq, a t/D that rounds to no plate layer are refused; a
+//! t/D that whole layers honour only approximately is noted, and both values are
+//! tabulated. [`plan`] says what the grid costs ([`cost`]).
+
+pub mod check;
+pub mod cost;
+pub mod table;
 
 use std::path::{Path, PathBuf};
 
@@ -43,31 +59,65 @@ pub struct SweepSpec {
     /// Worker threads; default all cores.
     #[serde(default)]
     pub threads: Option<usize>,
+    /// Thermal-velocity seeds of each point's ensemble; default the base scene's seed.
+    #[serde(default)]
+    pub seeds: Option<Seeds>,
     #[serde(default)]
     pub grid: Grid,
+}
+
+/// `seeds = N` (seeds 1..=N) or `seeds = [a, b, …]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Seeds {
+    Count(u64),
+    List(Vec<u64>),
+}
+
+impl Seeds {
+    /// The seeds; an input error for `seeds = 0`, an empty list or a repeated seed.
+    pub fn list(&self, field: &str) -> Result<Vec<u64>, Error> {
+        let v = match self {
+            Seeds::Count(0) => {
+                return Err(Error::field(
+                    field,
+                    "= 0: give at least one seed (seeds = N runs seeds 1..=N)",
+                ))
+            }
+            Seeds::Count(n) => (1..=*n).collect(),
+            Seeds::List(v) => v.clone(),
+        };
+        if v.is_empty() {
+            return Err(Error::field(field, "= []: give at least one seed"));
+        }
+        for (k, s) in v.iter().enumerate() {
+            if v[..k].contains(s) {
+                return Err(Error::field(
+                    field,
+                    format!("lists seed {s} twice; each seed once"),
+                ));
+            }
+        }
+        Ok(v)
+    }
 }
 
 /// The swept values; an absent list keeps the base scene's value.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Grid {
-    #[serde(default)]
-    pub t_over_d: Vec<f64>,
+    pub t_over_d: Option<Vec<f64>>,
     /// Impact speed (σ/τ).
-    #[serde(default)]
-    pub v0: Vec<f64>,
+    pub v0: Option<Vec<f64>>,
     /// Impact speed (km/s), through the base scene's `[units]`.
-    #[serde(default)]
-    pub v0_km_s: Vec<f64>,
-    #[serde(default)]
-    pub epsilon: Vec<f64>,
-    #[serde(default)]
-    pub kappa: Vec<f64>,
-    #[serde(default)]
-    pub r_cut: Vec<f64>,
+    pub v0_km_s: Option<Vec<f64>>,
+    pub epsilon: Option<Vec<f64>>,
+    pub kappa: Option<Vec<f64>>,
+    pub r_cut: Option<Vec<f64>>,
     /// Projectile diameter (lattice spacings).
-    #[serde(default)]
-    pub diameter: Vec<f64>,
+    pub diameter: Option<Vec<f64>>,
+    /// Run length: the distance the projectile's initial speed carries it, in D.
+    pub travel_d: Option<Vec<f64>>,
 }
 
 /// One point of a sweep: the values it sets (None = base scene's).
@@ -80,9 +130,21 @@ pub struct Point {
     pub kappa: Option<f64>,
     pub r_cut: Option<f64>,
     pub diameter: Option<f64>,
+    pub travel_d: Option<f64>,
+    pub seed: Option<u64>,
 }
 
-/// A finished point: its scene, analysis and wall time (s).
+impl Point {
+    /// The point without its seed: what an ensemble shares.
+    pub fn cell(&self) -> Point {
+        Point {
+            seed: None,
+            ..*self
+        }
+    }
+}
+
+/// A finished run: its scene, analysis and wall time (s).
 #[derive(Debug, Clone)]
 pub struct Outcome {
     pub point: Point,
@@ -95,11 +157,12 @@ pub struct Outcome {
 }
 
 impl SweepSpec {
-    /// Read a sweep file.
+    /// Read a sweep file and check every value in it against the base scene.
     pub fn load(path: &Path) -> Result<(SweepSpec, Scene), Error> {
         let shown = path.display();
         let text = crate::io::input::read_text(path, "sweep")?;
         let spec: SweepSpec = crate::io::input::parse_toml(&text, &shown.to_string())?;
+        let bad = |e: Error| Error::Input(format!("{shown}: {e}"));
         if spec.name.trim().is_empty() || spec.name.contains(['/', '\\']) {
             return Err(Error::Input(format!(
                 "{shown}: name must be a non-empty name without slashes"
@@ -108,26 +171,82 @@ impl SweepSpec {
         if spec.threads == Some(0) {
             return Err(Error::Input(format!("{shown}: threads = 0: must be ≥ 1")));
         }
-        if !spec.grid.v0.is_empty() && !spec.grid.v0_km_s.is_empty() {
+        if spec.grid.v0.is_some() && spec.grid.v0_km_s.is_some() {
             return Err(Error::Input(format!(
                 "{shown}: grid: give v0 (σ/τ) or v0_km_s, not both"
             )));
         }
         let base = Scene::base_of(path, spec.base.as_deref())?;
         Impact::of(&base).map_err(|e| Error::Input(format!("{shown}: base scene: {e}")))?;
+        spec.check(&base).map_err(bad)?;
         Ok((spec, base))
     }
 
-    /// Every point: the product of the grid's lists.
-    pub fn points(&self) -> Vec<Point> {
+    /// Every value against `base`; the error names the field.
+    fn check(&self, base: &Scene) -> Result<(), Error> {
         let g = &self.grid;
-        let axis = |v: &Vec<f64>| -> Vec<Option<f64>> {
-            if v.is_empty() {
-                vec![None]
-            } else {
-                v.iter().copied().map(Some).collect()
+        let r_eq = base.material.r_eq();
+        if let Some(s) = &self.seeds {
+            s.list("seeds")?;
+        }
+        for (f, v) in [
+            ("grid.v0", &g.v0),
+            ("grid.v0_km_s", &g.v0_km_s),
+            ("grid.epsilon", &g.epsilon),
+            ("grid.kappa", &g.kappa),
+            ("grid.travel_d", &g.travel_d),
+            ("grid.t_over_d", &g.t_over_d),
+        ] {
+            check::axis(f, v, check::positive)?;
+        }
+        check::axis("grid.r_cut", &g.r_cut, |f, x| check::r_cut(f, x, r_eq))?;
+        check::axis("grid.diameter", &g.diameter, check::diameter)?;
+        if g.r_cut.is_some() && base.breaking.is_none() {
+            return Err(Error::field(
+                "grid.r_cut",
+                "the base scene has no [breaking] section; add one or drop r_cut",
+            ));
+        }
+        for p in self.points()? {
+            point_scene(base, &p, "check")?;
+        }
+        Ok(())
+    }
+
+    /// What whole plate layers make of the requested t/D values, one note per value
+    /// honoured only approximately.
+    pub fn notes(&self, base: &Scene) -> Result<Vec<String>, Error> {
+        let imp = Impact::of(base)?;
+        let base_d = imp.diameter / base.material.r_eq();
+        let mut out = Vec::new();
+        for &d in self.grid.diameter.as_deref().unwrap_or(&[base_d]) {
+            for &t in self.grid.t_over_d.as_deref().unwrap_or(&[]) {
+                if let (_, Some(n)) = check::layers("grid.t_over_d", t, d)? {
+                    out.push(n);
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The seeds of every point (None: the base scene's).
+    fn seed_axis(&self) -> Result<Vec<Option<u64>>, Error> {
+        Ok(match &self.seeds {
+            None => vec![None],
+            Some(s) => s.list("seeds")?.into_iter().map(Some).collect(),
+        })
+    }
+
+    /// Every run: the product of the grid's lists and the seeds (seed fastest).
+    pub fn points(&self) -> Result<Vec<Point>, Error> {
+        let g = &self.grid;
+        let axis = |v: &Option<Vec<f64>>| -> Vec<Option<f64>> {
+            match v {
+                None => vec![None],
+                Some(v) => v.iter().copied().map(Some).collect(),
             }
         };
+        let seeds = self.seed_axis()?;
         let mut out = Vec::new();
         for d in axis(&g.diameter) {
             for t in axis(&g.t_over_d) {
@@ -136,15 +255,21 @@ impl SweepSpec {
                         for e in axis(&g.epsilon) {
                             for k in axis(&g.kappa) {
                                 for r in axis(&g.r_cut) {
-                                    out.push(Point {
-                                        t_over_d: t,
-                                        v0: v,
-                                        v0_km_s: vk,
-                                        epsilon: e,
-                                        kappa: k,
-                                        r_cut: r,
-                                        diameter: d,
-                                    });
+                                    for tr in axis(&g.travel_d) {
+                                        for &seed in &seeds {
+                                            out.push(Point {
+                                                t_over_d: t,
+                                                v0: v,
+                                                v0_km_s: vk,
+                                                epsilon: e,
+                                                kappa: k,
+                                                r_cut: r,
+                                                diameter: d,
+                                                travel_d: tr,
+                                                seed,
+                                            });
+                                        }
+                                    }
                                 }
                             }
                         }
@@ -152,7 +277,7 @@ impl SweepSpec {
                 }
             }
         }
-        out
+        Ok(out)
     }
 }
 
@@ -185,12 +310,11 @@ pub fn point_scene(base: &Scene, p: &Point, name: &str) -> Result<Scene, Error> 
     };
     let d = p.diameter.unwrap_or(base_d);
     let grow = d / base_d;
-    let layers = |l: u32| -> u32 {
-        match p.t_over_d {
-            Some(t) => ((t * d).round() as u32).max(1),
-            None => ((l as f64 * grow).round() as u32).max(1),
-        }
+    let wanted = match p.t_over_d {
+        Some(t) => Some(check::layers("grid.t_over_d", t, d)?.0),
+        None => None,
     };
+    let layers = |l: u32| -> u32 { wanted.unwrap_or(((l as f64 * grow).round() as u32).max(1)) };
     let plate = &mut s.bodies[imp.plate];
     plate.shape = match plate.shape.clone() {
         Shape::Disc {
@@ -251,10 +375,22 @@ pub fn point_scene(base: &Scene, p: &Point, name: &str) -> Result<Scene, Error> 
         (None, None) => imp.v0,
     };
     s.bodies[imp.projectile].velocity = (v0 * axis).into();
-    // Same stage of the impact: run length ∝ D / v0.
-    let stretch = grow * imp.v0 / v0;
-    let steps = (base.steps() as f64 * stretch).round() as u64;
-    s.run.steps = Some(steps.max(1));
+    if let Some(seed) = p.seed {
+        s.seed = seed;
+    }
+    let steps = match p.travel_d {
+        // Travel T·D at v0: T·D / (v0·dt) steps.
+        Some(t) => (t * d * s.material.r_eq() / (v0 * s.run.dt)).round(),
+        // Same stage of the impact: run length ∝ D / v0.
+        None => (base.steps() as f64 * grow * imp.v0 / v0).round(),
+    };
+    if !(1.0..=1e12).contains(&steps) {
+        return Err(Error::field(
+            "grid.travel_d",
+            format!("gives {steps} steps: the run needs 1 to 1e12 steps"),
+        ));
+    }
+    s.run.steps = Some(steps as u64);
     s.run.end_time = None;
     // Points keep their final state for analysis; trajectory dumps would only fill disk.
     s.run.dump_every = 0;
@@ -262,30 +398,112 @@ pub fn point_scene(base: &Scene, p: &Point, name: &str) -> Result<Scene, Error> 
     Ok(s)
 }
 
-/// Run (or resume) every point of `spec` into `out`, in parallel.
-pub fn sweep(spec: &SweepSpec, base: &Scene, out: &Path) -> Result<Vec<Outcome>, Error> {
-    let points = spec.points();
+/// The runs of a sweep, which of them are done, and what the rest cost.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub points: Vec<Point>,
+    pub scenes: Vec<Scene>,
+    /// True for a run whose folder holds a finished run of the same scene.
+    pub done: Vec<bool>,
+    /// `particles × steps` of each run.
+    pub atom_steps: Vec<f64>,
+    pub threads: usize,
+}
+
+/// Build every run's scene of `spec` and see which are done in `out`; nothing is written.
+pub fn plan(spec: &SweepSpec, base: &Scene, out: &Path) -> Result<Plan, Error> {
+    let points = spec.points()?;
     let scenes: Vec<Scene> = points
         .iter()
         .enumerate()
         .map(|(k, p)| point_scene(base, p, &format!("p{k:04}")))
         .collect::<Result<_, _>>()?;
     let dir = out.join("points");
+    let done = scenes
+        .iter()
+        .map(|s| finished(&dir.join(&s.name), s))
+        .collect();
+    let atom_steps = scenes
+        .iter()
+        .map(cost::atom_steps)
+        .collect::<Result<_, _>>()?;
+    let threads = spec.threads.unwrap_or_else(rayon::current_num_threads);
+    Ok(Plan {
+        points,
+        scenes,
+        done,
+        atom_steps,
+        threads,
+    })
+}
+
+/// True when `dir` holds a finished run of `scene`.
+fn finished(dir: &Path, scene: &Scene) -> bool {
+    dir.join("final.lammpstrj").is_file()
+        && Scene::load(&dir.join("scene.toml")).is_ok_and(|old| old == *scene)
+}
+
+impl Plan {
+    /// `particles × steps` still to run.
+    pub fn atom_steps_to_run(&self) -> f64 {
+        self.todo().map(|k| self.atom_steps[k]).sum()
+    }
+
+    fn todo(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.points.len()).filter(|&k| !self.done[k])
+    }
+
+    /// Atom-steps per second on one thread, measured on the first run still to do (a
+    /// few steps; None when every run is done).
+    pub fn measure_speed(&self) -> Result<Option<f64>, Error> {
+        let Some(k) = self.todo().next() else {
+            return Ok(None);
+        };
+        let n = cost::particles(&self.scenes[k])?;
+        // About 3·10⁶ atom-steps: a fraction of a second.
+        let steps = (3e6 / n).clamp(5.0, 200.0) as u64;
+        cost::measure_speed(&self.scenes[k], steps.min(self.scenes[k].steps())).map(Some)
+    }
+
+    /// Size and cost in one line, at `speed` (atom-steps/s on one thread).
+    pub fn describe(&self, speed: Option<f64>) -> String {
+        let todo = self.todo().count();
+        match speed {
+            Some(v) => cost::describe(
+                self.points.len(),
+                todo,
+                self.atom_steps_to_run(),
+                v,
+                self.threads,
+            ),
+            None => format!("{} runs, all done", self.points.len()),
+        }
+    }
+}
+
+/// Run (or resume) every run of `spec` into `out`, in parallel.
+pub fn sweep(spec: &SweepSpec, base: &Scene, out: &Path) -> Result<Vec<Outcome>, Error> {
+    run_plan(&plan(spec, base, out)?, out)
+}
+
+/// Run (or resume) the runs of `plan` into `out`, in parallel; writes the tables.
+pub fn run_plan(plan: &Plan, out: &Path) -> Result<Vec<Outcome>, Error> {
+    let dir = out.join("points");
     std::fs::create_dir_all(&dir)
         .map_err(|e| Error::Input(format!("{}: cannot create it: {e}", dir.display())))?;
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(spec.threads.unwrap_or(0))
+        .num_threads(plan.threads)
         .build()
         .map_err(|e| Error::Run(format!("thread pool: {e}")))?;
     let results: Vec<Result<Outcome, Error>> = pool.install(|| {
-        points
+        plan.points
             .par_iter()
-            .zip(scenes.par_iter())
+            .zip(plan.scenes.par_iter())
             .map(|(p, s)| run_point(p, s, &dir.join(&s.name)))
             .collect()
     });
     let outcomes: Vec<Outcome> = results.into_iter().collect::<Result<_, _>>()?;
-    write_table(&out.join("table.csv"), &outcomes)?;
+    table::write(out, &outcomes)?;
     Ok(outcomes)
 }
 
@@ -321,10 +539,11 @@ pub fn run_point(p: &Point, scene: &Scene, dir: &Path) -> Result<Outcome, Error>
         .analysis
         .ok_or_else(|| Error::Run(format!("{}: no impact analysis", dir.display())))?;
     eprintln!(
-        "{}: t/D = {:.3}, v0 = {:.3} σ/τ, {} particles: v_a/v0 = {} ({:.1} s)",
+        "{}: t/D = {:.3}, v0 = {:.3} σ/τ, seed {}, {} particles: v_a/v0 = {} ({:.1} s)",
         scene.name,
         analysis.t_over_d,
         analysis.impact.v0,
+        scene.seed,
         s.particles,
         analysis
             .cloud
@@ -341,60 +560,6 @@ pub fn run_point(p: &Point, scene: &Scene, dir: &Path) -> Result<Outcome, Error>
     })
 }
 
-/// The CSV header of a sweep table.
-pub const TABLE_HEADER: &str = "point,t_over_d,diameter,v0,v0_km_s,epsilon,kappa,r_cut,particles,steps,v_a_over_v0,v_cm_over_v0,plug_over_v0,l_a_over_d,l_r_over_d,ratio,cloud_particles,projectile_fragments,projectile_largest_fraction,projectile_degree,cloud_fragments,cloud_slope,wall_seconds";
-
-/// One table row.
-pub fn row(o: &Outcome) -> String {
-    let a = &o.analysis;
-    let v0_km_s = o
-        .scene
-        .units()
-        .ok()
-        .flatten()
-        .map_or(f64::NAN, |u| a.impact.v0 * u.velocity_km_s);
-    let c = a.cloud;
-    let f = |x: Option<f64>| x.map_or(String::from("nan"), |v| format!("{v}"));
-    [
-        o.scene.name.clone(),
-        format!("{}", a.t_over_d),
-        format!("{}", a.impact.diameter / o.scene.material.r_eq()),
-        format!("{}", a.impact.v0),
-        format!("{v0_km_s}"),
-        format!("{}", o.scene.material.epsilon),
-        format!("{}", o.scene.material.kappa),
-        f(o.scene.breaking.map(|b| b.r_cut)),
-        format!("{}", o.particles),
-        format!("{}", o.scene.steps()),
-        f(c.map(|c| c.v_a_over_v0)),
-        f(c.map(|c| c.v_cm_over_v0)),
-        format!("{}", a.plug_speed / a.impact.v0),
-        f(c.map(|c| c.l_a_over_d)),
-        f(c.map(|c| c.l_r_over_d)),
-        f(c.map(|c| c.ratio)),
-        format!("{}", c.map_or(0, |c| c.particles)),
-        format!("{}", a.projectile.count),
-        format!("{}", a.projectile.largest_fraction),
-        format!("{}", a.projectile.degree),
-        format!("{}", a.cloud_fragments.count),
-        f(a.cloud_fragments.slope),
-        format!("{:.3}", o.wall_seconds),
-    ]
-    .join(",")
-}
-
-fn write_table(path: &Path, outcomes: &[Outcome]) -> Result<(), Error> {
-    let mut t = String::from(TABLE_HEADER);
-    t.push('\n');
-    for o in outcomes {
-        t += &row(o);
-        t.push('\n');
-    }
-    let tmp = path.with_extension("csv.partial");
-    std::fs::write(&tmp, t).map_err(|e| Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -405,7 +570,7 @@ mod tests {
             "name = 'x'\n[grid]\nt_over_d = [0.1, 0.2, 0.3]\nkappa = [50.0, 100.0]\n",
         )
         .unwrap();
-        let p = spec.points();
+        let p = spec.points().unwrap();
         assert_eq!(p.len(), 6);
         assert_eq!(p[1].kappa, Some(100.0));
         assert_eq!(p[5].t_over_d, Some(0.3));

@@ -9,6 +9,7 @@ pub mod cloud;
 pub mod fragments;
 mod impact;
 pub mod picture;
+pub mod stats;
 
 use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
@@ -158,7 +159,43 @@ fn physical(
     }
 }
 
+/// The observables a sweep tabulates and a calibration may target, by name.
+pub const OBSERVABLES: [&str; 11] = [
+    "v_a_over_v0",
+    "v_cm_over_v0",
+    "l_a_over_d",
+    "l_r_over_d",
+    "ratio",
+    "cloud_particles",
+    "projectile_fragments",
+    "projectile_largest_fraction",
+    "projectile_degree",
+    "cloud_fragments",
+    "cloud_slope",
+];
+
 impl Analysis {
+    /// Value of observable `name` (one of [`OBSERVABLES`]); NaN for a cloud measure
+    /// without a cloud, a slope without enough fragment sizes, or an unknown name.
+    pub fn observable(&self, name: &str) -> f64 {
+        let c = self.cloud.as_ref();
+        let g = |f: fn(&Cloud) -> f64| c.map_or(f64::NAN, f);
+        match name {
+            "v_a_over_v0" => g(|c| c.v_a_over_v0),
+            "v_cm_over_v0" => g(|c| c.v_cm_over_v0),
+            "l_a_over_d" => g(|c| c.l_a_over_d),
+            "l_r_over_d" => g(|c| c.l_r_over_d),
+            "ratio" => g(|c| c.ratio),
+            "cloud_particles" => c.map_or(0.0, |c| c.particles as f64),
+            "projectile_fragments" => self.projectile.count as f64,
+            "projectile_largest_fraction" => self.projectile.largest_fraction,
+            "projectile_degree" => self.projectile.degree,
+            "cloud_fragments" => self.cloud_fragments.count as f64,
+            "cloud_slope" => self.cloud_fragments.slope.unwrap_or(f64::NAN),
+            _ => f64::NAN,
+        }
+    }
+
     /// The headline numbers as printable lines.
     pub fn describe(&self) -> String {
         let mut s = format!(

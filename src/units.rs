@@ -13,7 +13,10 @@
 //!   `c_c = sqrt(72 ε/m) ≈ 8.485 σ/τ`; in tension only the bond acts, `k = κ`, so
 //!   `c_t = r_eq·sqrt(κ/m)`. An impact is a compression, so the velocity unit is chosen so
 //!   that `c_c` equals the material's longitudinal sound speed: `U = c_L / c_c`. Then the
-//!   Mach number `v0/c_L` of the experiment is the model's `v0/c_c`.
+//!   Mach number `v0/c_L` of the experiment is the model's `v0/c_c`. With
+//!   `velocity_scale = "c0"` the matched speed is instead the bulk sound speed c0, the
+//!   intercept of the shock Hugoniot `u_s = c0 + s·u_p`: `U = c0 / c_c`, so weak shocks
+//!   in the lattice travel at the material's c0 (docs/study.md, "The Hugoniot").
 //! - **Time** `τ = L/U`, **energy** `M·U²`, **stress** `M·U²/L³`.
 
 use serde::{Deserialize, Serialize};
@@ -41,23 +44,70 @@ pub struct UnitsSpec {
     /// Length of σ (mm). Give this or `projectile_diameter`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sigma: Option<f64>,
+    /// Which of the material's speeds the lattice's compressive speed c_c stands for:
+    /// `"c_L"` (longitudinal sound speed, the default) or `"c0"` (bulk sound speed, the
+    /// Hugoniot's intercept).
+    #[serde(default, skip_serializing_if = "VelocityScale::is_default")]
+    pub velocity_scale: VelocityScale,
+    /// Bulk sound speed c0 (km/s) for `velocity_scale = "c0"`; default the material's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bulk_sound_speed: Option<f64>,
 }
 
-/// Materials with tabulated density and longitudinal (bulk-wave) sound speed.
+/// The material speed matched by the lattice's compressive speed `sqrt(72 ε/m)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum VelocityScale {
+    /// Longitudinal (elastic) sound speed c_L.
+    #[default]
+    #[serde(rename = "c_L")]
+    LongitudinalSound,
+    /// Bulk sound speed c0, the intercept of `u_s = c0 + s·u_p`.
+    #[serde(rename = "c0")]
+    BulkSound,
+}
+
+impl VelocityScale {
+    fn is_default(&self) -> bool {
+        *self == VelocityScale::default()
+    }
+}
+
+/// Materials with tabulated density, longitudinal sound speed and bulk sound speed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum NamedMaterial {
     /// Aluminium: ρ = 2.70 g/cm³, c_L = 6.42 km/s (handbook values for pure Al,
-    /// e.g. Kaye & Laby, "Tables of Physical and Chemical Constants", §2.4.1).
+    /// e.g. Kaye & Laby, "Tables of Physical and Chemical Constants", §2.4.1); bulk sound
+    /// speed c0 = 5.35 km/s, the intercept of the shock Hugoniot u_s = c0 + 1.34·u_p of
+    /// 6061 aluminium (ρ0 = 2.70 g/cm³) in LASL Shock Hugoniot Data (S. P. Marsh, ed.,
+    /// 1980).
     #[default]
     Aluminium,
 }
 
+/// A material's tabulated constants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Constants {
+    /// Density (g/cm³).
+    pub density: f64,
+    /// Longitudinal sound speed c_L (km/s).
+    pub sound_speed: f64,
+    /// Bulk sound speed c0 (km/s), the Hugoniot's intercept.
+    pub bulk_sound_speed: f64,
+    /// Hugoniot slope s of `u_s = c0 + s·u_p`.
+    pub hugoniot_slope: f64,
+}
+
 impl NamedMaterial {
-    /// (density g/cm³, longitudinal sound speed km/s).
-    pub fn constants(self) -> (f64, f64) {
+    /// The material's density and speeds.
+    pub fn constants(self) -> Constants {
         match self {
-            NamedMaterial::Aluminium => (2.70, 6.42),
+            NamedMaterial::Aluminium => Constants {
+                density: 2.70,
+                sound_speed: 6.42,
+                bulk_sound_speed: 5.35,
+                hugoniot_slope: 1.34,
+            },
         }
     }
 }
@@ -65,9 +115,10 @@ impl NamedMaterial {
 /// One reduced unit of each quantity, in physical units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Units {
-    /// Density ρ (g/cm³) and sound speed c_L (km/s) the mapping uses.
+    /// Density ρ (g/cm³) and the matched speed (km/s) the mapping uses: c_L, or c0.
     pub density_g_cm3: f64,
     pub sound_speed_km_s: f64,
+    pub velocity_scale: VelocityScale,
     /// One length unit (the scene's σ = 1) in mm.
     pub length_mm: f64,
     /// One mass unit in g.
@@ -98,25 +149,50 @@ pub fn lattice_speed_tension(m: &Material) -> f64 {
 }
 
 impl UnitsSpec {
-    /// One velocity unit (σ/τ) in km/s: `U = c_L / sqrt(72 ε/m)` (Mach matching).
-    pub fn velocity_unit(&self, material: &Material) -> Result<f64, Error> {
-        let c_l = self.sound_speed.unwrap_or(self.material.constants().1);
-        if !(c_l.is_finite() && c_l > 0.0) {
+    /// The matched material speed (km/s) and its field: c_L, or c0 with
+    /// `velocity_scale = "c0"`.
+    fn matched_speed(&self) -> Result<f64, Error> {
+        let k = self.material.constants();
+        let unused = match self.velocity_scale {
+            VelocityScale::LongitudinalSound => self
+                .bulk_sound_speed
+                .map(|_| ("units.bulk_sound_speed", "c_L")),
+            VelocityScale::BulkSound => self.sound_speed.map(|_| ("units.sound_speed", "c0")),
+        };
+        if let Some((field, scale)) = unused {
             return Err(Error::field(
-                "units.sound_speed",
-                format!("= {c_l}: must be > 0"),
+                field,
+                format!("is not used with velocity_scale = \"{scale}\"; drop it or change velocity_scale"),
             ));
         }
-        Ok(c_l / lattice_speed_compression(material))
+        let (field, c) = match self.velocity_scale {
+            VelocityScale::LongitudinalSound => (
+                "units.sound_speed",
+                self.sound_speed.unwrap_or(k.sound_speed),
+            ),
+            VelocityScale::BulkSound => (
+                "units.bulk_sound_speed",
+                self.bulk_sound_speed.unwrap_or(k.bulk_sound_speed),
+            ),
+        };
+        if !(c.is_finite() && c > 0.0) {
+            return Err(Error::field(field, format!("= {c}: must be > 0")));
+        }
+        Ok(c)
+    }
+
+    /// One velocity unit (σ/τ) in km/s: `U = c / sqrt(72 ε/m)` with c the matched speed
+    /// (Mach matching).
+    pub fn velocity_unit(&self, material: &Material) -> Result<f64, Error> {
+        Ok(self.matched_speed()? / lattice_speed_compression(material))
     }
 
     /// Resolve the mapping for `material`, with the projectile's diameter `d_reduced` (σ)
     /// when the scene has one.
     pub fn resolve(&self, material: &Material, d_reduced: Option<f64>) -> Result<Units, Error> {
-        let (rho0, c0) = self.material.constants();
-        let rho = self.density.unwrap_or(rho0);
-        let c_l = self.sound_speed.unwrap_or(c0);
-        for (field, v) in [("units.density", rho), ("units.sound_speed", c_l)] {
+        let rho = self.density.unwrap_or(self.material.constants().density);
+        let c_l = self.matched_speed()?;
+        for (field, v) in [("units.density", rho)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::field(field, format!("= {v}: must be > 0")));
             }
@@ -174,6 +250,7 @@ impl UnitsSpec {
         Ok(Units {
             density_g_cm3: rho,
             sound_speed_km_s: c_l,
+            velocity_scale: self.velocity_scale,
             length_mm,
             mass_g,
             time_us,
@@ -190,8 +267,12 @@ impl Units {
     /// The mapping as printable lines.
     pub fn describe(&self) -> String {
         format!(
-            "units (ρ = {} g/cm³, c_L = {} km/s matched by c_c = sqrt(72ε/m) = {:.4} σ/τ; tension c_t = {:.4} σ/τ):\n  σ = {:.5} mm, m = {:.5e} g, τ = {:.5e} µs, σ/τ = {:.5} km/s, ε = {:.5e} J, ε/σ³ = {:.5} GPa",
+            "units (ρ = {} g/cm³, {} = {} km/s matched by c_c = sqrt(72ε/m) = {:.4} σ/τ; tension c_t = {:.4} σ/τ):\n  σ = {:.5} mm, m = {:.5e} g, τ = {:.5e} µs, σ/τ = {:.5} km/s, ε = {:.5e} J, ε/σ³ = {:.5} GPa",
             self.density_g_cm3,
+            match self.velocity_scale {
+                VelocityScale::LongitudinalSound => "c_L",
+                VelocityScale::BulkSound => "c0",
+            },
             self.sound_speed_km_s,
             self.lattice_speed_compression,
             self.lattice_speed_tension,
@@ -216,7 +297,32 @@ mod tests {
             sound_speed: None,
             projectile_diameter: Some(d_mm),
             sigma: None,
+            velocity_scale: VelocityScale::default(),
+            bulk_sound_speed: None,
         }
+    }
+
+    #[test]
+    fn bulk_sound_scale_matches_c0() {
+        let m = Material::default();
+        let mut s = al(10.0);
+        s.velocity_scale = VelocityScale::BulkSound;
+        // U = 5.35 / sqrt(72) km/s per σ/τ; the length unit does not change.
+        let u = s.resolve(&m, Some(19.0)).unwrap();
+        assert!((u.velocity_km_s - 5.35 / 72f64.sqrt()).abs() < 1e-12);
+        assert!((u.length_mm - al(10.0).resolve(&m, Some(19.0)).unwrap().length_mm).abs() < 1e-15);
+        s.bulk_sound_speed = Some(5.33);
+        assert!((s.velocity_unit(&m).unwrap() - 5.33 / 72f64.sqrt()).abs() < 1e-12);
+        s.bulk_sound_speed = Some(-1.0);
+        let e = s.velocity_unit(&m).unwrap_err();
+        assert!(
+            e.to_string().starts_with("units.bulk_sound_speed = -1"),
+            "{e}"
+        );
+        let parsed: UnitsSpec =
+            toml::from_str("projectile_diameter = 1.0\nvelocity_scale = \"c0\"").unwrap();
+        assert_eq!(parsed.velocity_scale, VelocityScale::BulkSound);
+        assert!(toml::from_str::<UnitsSpec>("sigma = 1.0\nvelocity_scale = \"c\"").is_err());
     }
 
     #[test]

@@ -578,6 +578,40 @@ mod tests {
     }
 
     #[test]
+    fn travel_sets_the_run_length_and_seed_the_thermal_draw() {
+        let base = Scene::default_scene();
+        let p = Point {
+            travel_d: Some(4.5),
+            seed: Some(3),
+            ..Default::default()
+        };
+        let s = point_scene(&base, &p, "p").unwrap();
+        let i = Impact::of(&s).unwrap();
+        // 4.5 D at v0: round(4.5 · D / (v0 · dt)) steps.
+        let want = (4.5 * i.diameter / (i.v0 * s.run.dt)).round() as u64;
+        assert_eq!(s.steps(), want);
+        assert_eq!(s.seed, 3);
+        // The default run is 2.704 D long.
+        let t = base.steps() as f64 * base.run.dt * i.v0 / i.diameter;
+        assert!((t - 2.70413).abs() < 1e-5, "{t}");
+        let spec: SweepSpec =
+            toml::from_str("name = 'x'\nseeds = [5, 6]\n[grid]\nkappa = [1.0, 2.0]\n").unwrap();
+        let pts = spec.points().unwrap();
+        let got: Vec<(Option<f64>, Option<u64>)> = pts.iter().map(|p| (p.kappa, p.seed)).collect();
+        assert_eq!(
+            got,
+            [
+                (Some(1.0), Some(5)),
+                (Some(1.0), Some(6)),
+                (Some(2.0), Some(5)),
+                (Some(2.0), Some(6))
+            ]
+        );
+        assert_eq!(pts[0].cell(), pts[1].cell());
+        assert_ne!(pts[1].cell(), pts[2].cell());
+    }
+
+    #[test]
     fn point_scene_sets_thickness_speed_and_keeps_the_gap() {
         let base = Scene::default_scene();
         let p = Point {

@@ -243,3 +243,49 @@ fn whipple_example_strikes_the_bumper_first() {
     let wall = s.sites(1).unwrap().offsets.len();
     assert!(a.cloud.map_or(0, |c| c.particles) < wall / 2);
 }
+
+/// The planar-impact scene is a [100] impact of two blocks whose lattice columns line up
+/// (each flyer column strikes a target column head-on), separated by more than the
+/// contact range, and its speeds read in both velocity scales.
+#[test]
+fn hugoniot_scene_lines_up_flyer_and_target_columns() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/hugoniot.toml");
+    let s = Scene::load(&path).unwrap();
+    let sys = s.build().unwrap();
+    let r_eq = s.material.r_eq();
+    // Column of a site: its (x, y) in units of 1e-6 σ (sites sit exactly on the lattice).
+    let key = |i: usize| {
+        let p = sys.pos[i];
+        ((p[0] * 1e6).round() as i64, (p[1] * 1e6).round() as i64)
+    };
+    let columns = |b: u32| {
+        let mut c: Vec<(i64, i64)> = (0..sys.len())
+            .filter(|&i| sys.body[i] == b)
+            .map(key)
+            .collect();
+        c.sort_unstable();
+        c.dedup();
+        c
+    };
+    assert_eq!(columns(0), columns(1));
+    assert_eq!(columns(0).len(), 144);
+    // Neighbouring columns are one lattice spacing apart.
+    let c = columns(0);
+    assert!(((c[1].1 - c[0].1) as f64 * 1e-6 - r_eq).abs() < 1e-5);
+    let top = (0..sys.len())
+        .filter(|&i| sys.body[i] == 0)
+        .map(|i| sys.pos[i][2])
+        .fold(f64::MIN, f64::max);
+    let bottom = (0..sys.len())
+        .filter(|&i| sys.body[i] == 1)
+        .map(|i| sys.pos[i][2])
+        .fold(f64::MAX, f64::min);
+    assert!(bottom - top > r_eq, "gap {}", bottom - top);
+    let mut c0 = s.units.unwrap();
+    c0.velocity_scale = hvi_dem::units::VelocityScale::BulkSound;
+    let (ul, ub) = (
+        s.units.unwrap().velocity_unit(&s.material).unwrap(),
+        c0.velocity_unit(&s.material).unwrap(),
+    );
+    assert!((ub / ul - 5.35 / 6.42).abs() < 1e-12);
+}

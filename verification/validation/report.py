@@ -114,11 +114,12 @@ def main():
     out, rep = Path(sys.argv[1]), Path(sys.argv[2])
     wall = dict(line.split() for line in (out / "wall.txt").read_text().splitlines())
     time = table(out / "time/ensemble.csv")
-    fig5 = table(out / "fig5/ensemble.csv")
+    fig5 = table(out / "fig5/ensemble.csv") + table(out / "fig5_old/ensemble.csv")
     grid = table(out / "map/ensemble.csv")
     thin = table(out / "map_thin/ensemble.csv")
     res = table(out / "resolution/ensemble.csv")
-    res40 = table(out / "resolution40/ensemble.csv")
+    r40 = out / "resolution40/ensemble.csv"
+    res40 = table(r40) if r40.is_file() else []
     cal = table(out / "calibrate/calibration.csv")
     default = json.loads((out / "default/summary.json").read_text())
     f = findings(grid, thin)
@@ -179,7 +180,7 @@ def main():
     say("## 2. v_a/v0 against t/D at 6.7 km/s (Fig. 5)")
     say("")
     sets = sorted({(r["kappa"], r["r_cut"]) for r in fig5}, key=lambda k: -k[1])
-    say(f"D = 17 spacings, plate 51 across, 3 seeds per point, ε = 1. `fig5.toml`. Sets: " + "; ".join(f"κ = {k:g}, r_cut = {c:g} σ" for k, c in sets) + ".")
+    say(f"D = 17 spacings, plate 51 across, 3 seeds per point, ε = 1. `fig5.toml` (the default scene's bond) and `fig5_old.toml` (the former default). Sets: " + "; ".join(f"κ = {k:g}, r_cut = {c:g} σ" for k, c in sets) + ".")
     say("")
     say("| t/D asked | t/D run | " + " | ".join(f"v_a/v0 (κ {k:g}, r_cut {c:g})" for k, c in sets) + " | "
         + " | ".join(f"v_cm/v0 (r_cut {c:g})" for _, c in sets) + " | plug 1/(1+1.5t/D) | "
@@ -196,8 +197,14 @@ def main():
         rs = by[s]
         b, bse = slope([r["t_over_d"] for r in rs], [r["v_a_over_v0_mean"] for r in rs], [r["v_a_over_v0_se"] for r in rs])
         ok = b + Z * bse < 0
+        steps = [z(q["v_a_over_v0_mean"], q["v_a_over_v0_se"], p["v_a_over_v0_mean"], p["v_a_over_v0_se"]) for p, q in zip(rs, rs[1:])]
+        falls = sum(x < -Z for x in steps)
+        rises = sum(x > Z for x in steps)
+        peak = max(rs, key=lambda r: r["v_a_over_v0_mean"])
         say(f"- κ = {s[0]:g}, r_cut = {s[1]:g}: least-squares slope of v_a/v0 against t/D = {b:.3f} ± {bse:.3f} (z = {b / bse:+.1f}); "
-            + ("**falls** (slope < 0 by more than 2 standard errors) — Fig. 5 reproduced." if ok else "not resolved as falling — Fig. 5 **not reproduced**."))
+            + ("overall it falls (slope < 0 by more than 2 se)" if ok else "not resolved as falling")
+            + f". Between successive thicknesses (z-test at {Z:g} se) it falls {falls} and rises {rises} of {len(steps)} times; its maximum is {peak['v_a_over_v0_mean']:.3f} at t/D = {peak['t_over_d']:.3f}. "
+            + ("Fig. 5 (a fall with t/D) **reproduced**." if ok and rises == 0 else "Fig. 5 (a monotone fall with t/D) **not reproduced**" + (": it rises at thin plates, then falls." if ok else ".")))
     say("")
     colors = ["C0", "C3", "C2"]
 
@@ -294,7 +301,8 @@ def main():
     say("## 4. Convergence with resolution")
     say("")
     allres = sorted(res + res40, key=lambda r: r["diameter"])
-    say("t/D ≈ 0.41, 6.5 km/s, the embedded default scene's material, plate 3·D across, run length ∝ D/v0; `resolution.toml` (3 seeds) and `resolution40.toml` (D = 40, 2 seeds).")
+    say("t/D ≈ 0.41, 6.5 km/s, the embedded default scene's material, plate 3·D across, run length ∝ D/v0; `resolution.toml` (3 seeds)"
+        + (" and `resolution40.toml` (D = 40, 2 seeds)." if res40 else ". D = 40 (`resolution40.toml`) was not run: it did not fit the compute budget of this regeneration."))
     say("")
     robs = [("v_a_over_v0", "v_a/v0"), ("v_cm_over_v0", "v_cm/v0"), ("ratio", "R"), ("l_a_over_d", "L_a/D"),
             ("l_r_over_d", "L_r/D"), ("projectile_largest_fraction", "largest fragment")]

@@ -29,9 +29,13 @@ timed map "$bin" sweep "$here/map.toml" --out "$out/map"
 timed map_thin "$bin" sweep "$here/map_thin.toml" --out "$out/map_thin"
 timed time "$bin" sweep "$here/time.toml" --out "$out/time"
 timed fig5 "$bin" sweep "$here/fig5.toml" --out "$out/fig5"
+timed fig5_old "$bin" sweep "$here/fig5_old.toml" --out "$out/fig5_old"
 timed resolution "$bin" sweep "$here/resolution.toml" --out "$out/resolution"
-timed resolution40 "$bin" sweep "$here/resolution40.toml" --out "$out/resolution40"
 timed hugoniot "$py" "$root/scripts/hugoniot.py" "$bin" "$out/hugoniot"
 timed calibrate "$bin" calibrate "$here/calibrate.toml" --out "$out/calibrate"
+# D = 40: 4·10⁹ atom-steps, about 15 minutes of the shared machine; set HVI_D40=1 to run it.
+if [ "${HVI_D40:-0}" = 1 ]; then
+    timed resolution40 "$bin" sweep "$here/resolution40.toml" --out "$out/resolution40"
+fi
 "$py" "$here/report.py" "$out" "$here"
 echo "report: $here/README.md"

@@ -58,7 +58,11 @@ def slope(xs, ys, ses):
 
 
 def z(a, sa, b, sb):
-    return (a - b) / math.hypot(sa, sb)
+    """(a − b) / combined standard error; ±inf for a difference with no scatter."""
+    se = math.hypot(sa, sb)
+    if se == 0:
+        return 0.0 if a == b else math.copysign(math.inf, a - b)
+    return (a - b) / se
 
 
 def findings(grid, thin):
@@ -139,6 +143,13 @@ def main():
     say("## Run times")
     say("")
     say("Elapsed per step of run.sh on the shared 2-core machine (other jobs were running; reruns resume): " + ", ".join(f"{k} {float(v):.0f} s" for k, v in wall.items()) + ".")
+    busy = []
+    for name in ["map", "map_thin", "time", "fig5", "fig5_old", "resolution", "resolution40"]:
+        t = out / name / "table.csv"
+        if t.is_file():
+            rows = table(t)
+            busy.append(f"{name} {sum(r['wall_seconds'] for r in rows):.0f} s over {len(rows)} runs")
+    say("Run time summed over each sweep's runs (each run's own wall time, kept when a rerun resumes it): " + ", ".join(busy) + ".")
     say(f"The default scene: {default['particles']} particles, {default['steps']} steps, {default['wall_seconds']:.1f} s, {default['atom_steps_per_second']:.3e} atom-steps/s.")
     say("")
 
@@ -167,8 +178,8 @@ def main():
         verdict = "still changing" if abs(zz) > Z else "not resolved (settled within the scatter)"
         say(f"- {n}: {a - b:+.4g} ± {math.hypot(sa, sb):.2g} (z = {zz:+.1f}): {verdict}")
     say("")
-    for k, n in obs[:6]:
-        pass
+    say("L_a and L_r grow in free flight by construction (a cloud expanding at fixed speeds lengthens linearly), so for them the drift above is expected and what converges is their rate; R = L_a/L_r tends to the ratio of axial to radial expansion speeds. The speeds and the fragment counts are the measures a snapshot time has to settle.")
+    say("")
     errfig(rep / "time.png", time, "travel_d", [("v_a_over_v0", "v_a/v0", "o-"), ("v_cm_over_v0", "v_cm/v0", "s-"),
            ("ratio", "R = L_a/L_r", "^-"), ("projectile_largest_fraction", "largest projectile fragment", "v-")],
            "travel of the projectile at v0 (D)", "measure", "Default scene against snapshot time",

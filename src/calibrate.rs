@@ -207,23 +207,18 @@ impl CalibrationSpec {
     }
 
     /// Seeds of each evaluation (None: the base scene's).
-    fn seed_list(&self) -> Vec<Option<u64>> {
-        match &self.seeds {
-            Some(s) => s
-                .list("seeds")
-                .expect("checked at load")
-                .into_iter()
-                .map(Some)
-                .collect(),
+    fn seed_list(&self) -> Result<Vec<Option<u64>>, Error> {
+        Ok(match &self.seeds {
+            Some(s) => s.list("seeds")?.into_iter().map(Some).collect(),
             None => vec![None],
-        }
+        })
     }
 
     /// Impact runs at most (`max_runs` sets × seeds) and their `particles × steps` (each
     /// as the reference at the centre of the bounds).
     pub fn cost(&self, base: &Scene) -> Result<(usize, f64, Scene), Error> {
         let s = self.reference_scene(base)?;
-        let runs = self.max_runs * self.seed_list().len();
+        let runs = self.max_runs * self.seed_list()?.len();
         Ok((runs, runs as f64 * cost::atom_steps(&s)?, s))
     }
 
@@ -320,7 +315,7 @@ pub fn calibrate(
                         .join("_");
                     let mut runs = Vec::new();
                     let mut wall_seconds = 0.0;
-                    for seed in spec.seed_list() {
+                    for seed in spec.seed_list()? {
                         let p = Point {
                             seed,
                             ..spec.point(&params)

@@ -7,7 +7,7 @@
 #   verification/lammps/report.sh
 #
 # LAMMPS: $HVI_DEM_LMP, else target/lammps-venv (installed as the cross-check test does).
-# Plots: matplotlib in target/plot-venv (installed on first use).
+# Plots: matplotlib in target/plotenv (installed on first use).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
@@ -30,7 +30,7 @@ export HYDRA_LAUNCHER=fork
 mpiexec=$bin/mpiexec
 [[ -x $mpiexec ]] || mpiexec=mpiexec
 
-plot=$root/target/plot-venv
+plot=$root/target/plotenv
 if [[ ! -x $plot/bin/python ]] || ! "$plot/bin/python" -c "import matplotlib" 2>/dev/null; then
   python3 -m venv "$plot" && "$plot/bin/pip" install --quiet matplotlib
 fi

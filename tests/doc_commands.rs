@@ -433,13 +433,14 @@ fn scratch(root: &Path, file: &str) -> PathBuf {
 fn run(block: &Block, dir: &Path, path: &str) -> Result<Duration, String> {
     let started = Instant::now();
     let log = dir.join(format!(".block-{}.log", block.line));
+    let out = fs::File::create(&log).unwrap();
     let mut child = Command::new("bash")
         .args(["-e", "-o", "pipefail", "-c", &block.text])
         .current_dir(dir)
         .env("PATH", path)
         .stdin(Stdio::null())
-        .stdout(fs::File::create(&log).unwrap())
-        .stderr(fs::File::create(&log).unwrap().try_clone().unwrap())
+        .stdout(out.try_clone().unwrap())
+        .stderr(out)
         .process_group(0)
         .spawn()
         .unwrap();

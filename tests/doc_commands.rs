@@ -49,7 +49,7 @@ const INSTALLED: &str = "# after: cargo install --path .";
 const LONG: &str = "# long-running:";
 
 /// One fenced `sh` block: where it opens, its text, and its markers.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 struct Block {
     file: String,
     line: usize,
@@ -150,7 +150,7 @@ fn blocks(file: &str, text: &str) -> (Vec<Block>, Vec<String>) {
 
 /// One simple command of a block: its words (quotes removed), the words that are
 /// redirection targets left out, and how many `(` enclose it.
-#[derive(Debug, PartialEq)]
+#[derive(Debug)]
 struct Simple {
     words: Vec<String>,
     depth: usize,

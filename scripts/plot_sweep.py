@@ -1,6 +1,6 @@
 """Plot a sweep's ensemble table with error bars (± one standard error of the mean over
-the seeds; N is in the legend): by default v_a/v0 and v_cm/v0 against t/D (the seed's
-Fig. 5) beside the plug estimate, and the projectile's largest-fragment fraction against
+the seeds; N is in the legend): by default v_a/v0 and v_cm/v0 against t/D
+(Watson & Steinhauser 2017, Fig. 5) beside the plug estimate, and the projectile's largest-fragment fraction against
 t/D, one curve per other swept value.
 
 Usage: plot_sweep.py OUT/ensemble.csv [--x COLUMN] [--y OBS[,OBS…]] [--name FILE.png]

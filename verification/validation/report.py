@@ -130,7 +130,7 @@ def main():
     kb, rb = best(f)
     L = []
     say = L.append
-    say("# Validation: does the model reproduce the seed's findings?")
+    say("# Validation: does the model reproduce the findings of Watson & Steinhauser (2017)?")
     say("")
     say("Regenerate everything with `verification/validation/run.sh` (runs are kept under `target/validation/`; a rerun resumes finished runs). This file and every figure beside it are written by `report.py` from the sweeps' ensemble tables.")
     say("")
@@ -138,7 +138,7 @@ def main():
     say("")
     say("## Experimental numbers")
     say("")
-    say("None of Piekutowski's measured debris-cloud velocities, lengths or fragment counts is at hand here, so none is used: every check below is a qualitative finding of the seed (v_a/v0 falls with t/D; the projectile breaks up completely at t/D ≈ 0.425; a large central fragment survives at t/D = 0.05) or a model-internal estimate (the momentum plug). Physical constants used: aluminium's ρ = 2.70 g/cm³ and c_L = 6.42 km/s (handbook values, Kaye & Laby) for the unit mapping, and the aluminium Hugoniots u_s = 5.35 + 1.34 u_p (6061) and 5.33 + 1.34 u_p (2024) as quoted from LASL Shock Hugoniot Data (Marsh, ed., 1980) — the book itself was not at hand to check them.")
+    say("None of Piekutowski's measured debris-cloud velocities, lengths or fragment counts is at hand here, so none is used: every check below is a qualitative finding of Watson & Steinhauser, Materials 10(4):379 (2017) (v_a/v0 falls with t/D; the projectile breaks up completely at t/D ≈ 0.425; a large central fragment survives at t/D = 0.05) or a model-internal estimate (the momentum plug). Physical constants used: aluminium's ρ = 2.70 g/cm³ and c_L = 6.42 km/s (handbook values, Kaye & Laby) for the unit mapping, and the aluminium Hugoniots u_s = 5.35 + 1.34 u_p (6061) and 5.33 + 1.34 u_p (2024) as quoted from LASL Shock Hugoniot Data (Marsh, ed., 1980) — the book itself was not at hand to check them.")
     say("")
     say("## Run times")
     say("")
@@ -269,7 +269,7 @@ def main():
     say(f"`map.toml` (t/D 0.06, 0.18, 0.29, 0.41 at D = 17; 6.7 km/s) and `map_thin.toml` (t/D = 0.05 exactly at D = 20), 3 seeds per point. Criteria, each a one-sided test at {Z:g} standard errors:")
     say("")
     say("- **Fig. 5**: the least-squares slope of v_a/v0 against t/D (four thicknesses) is below zero by more than 2 se;")
-    say(f"- **Fig. 6**: at t/D = 0.41 (7/17; 0.425 asked by the seed) the largest projectile fragment + 2 se < {COMPLETE};")
+    say(f"- **Fig. 6**: at t/D = 0.41 (7/17; 0.425 in the paper) the largest projectile fragment + 2 se < {COMPLETE};")
     say(f"- **Fig. 7**: at t/D = 0.05 the largest projectile fragment − 2 se > {SURVIVES}.")
     say("")
     say("| κ (ε/σ²) | r_cut (σ) | slope dv_a/v0 / d(t/D) | Fig. 5 | largest fragment, t/D 0.41 | Fig. 6 | largest fragment, t/D 0.05 | Fig. 7 | findings |")
@@ -362,7 +362,7 @@ def main():
     # --- 6. calibration --------------------------------------------------------------
     say("## 6. Calibration (κ, r_cut) at t/D = 0.41, 6.5 km/s")
     say("")
-    say("`calibrate.toml`, 2 seeds per parameter set: targets are the seed's finding (largest projectile fragment 5% of its mass) and the plug speed v_cm/v0 = 0.619 — not measurements.")
+    say("`calibrate.toml`, 2 seeds per parameter set: targets are the paper's finding (largest projectile fragment 5% of its mass) and the plug speed v_cm/v0 = 0.619 — not measurements.")
     say("")
     tk = [k for k in cal[0] if k.endswith("_target")]
     names = [k[: -len("_target")] for k in tk]

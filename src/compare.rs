@@ -22,6 +22,20 @@ pub struct Run {
     pub dt: Option<f64>,
 }
 
+impl Run {
+    /// The largest |coordinate| (σ) and |velocity component| (σ/τ) over every frame: the
+    /// scale X of the round-off floor `n·u·X`.
+    pub fn largest(&self) -> (f64, f64) {
+        let largest = |f: fn(&Frame) -> &Vec<[f64; 3]>| {
+            self.frames
+                .iter()
+                .flat_map(|fr| f(fr).iter().flatten())
+                .fold(0.0f64, |m, v| m.max(v.abs()))
+        };
+        (largest(|f| &f.pos), largest(|f| &f.vel))
+    }
+}
+
 /// The difference of two runs at one dump step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Point {
@@ -161,17 +175,11 @@ pub struct Bound {
 impl Bound {
     /// The bound with `factor`, scaled by the largest values in `reference`'s frames.
     pub fn new(factor: f64, reference: &Run) -> Bound {
-        let largest = |f: fn(&Frame) -> &Vec<[f64; 3]>| {
-            reference
-                .frames
-                .iter()
-                .flat_map(|fr| f(fr).iter().flatten())
-                .fold(0.0f64, |m, v| m.max(v.abs()))
-        };
+        let (scale_x, scale_v) = reference.largest();
         Bound {
             factor,
-            scale_x: largest(|f| &f.pos),
-            scale_v: largest(|f| &f.vel),
+            scale_x,
+            scale_v,
         }
     }
 }

@@ -369,27 +369,26 @@ pub fn read_run(dir: &Path) -> Result<(Scene, Snapshot<'static>), Error> {
             }
         }
     }
-    let snap = Snapshot {
-        step: frame.step,
-        pos: frame
-            .pos
-            .iter()
-            .map(|&x| Vector3::from(x))
-            .collect::<Vec<_>>()
-            .into(),
-        vel: frame
-            .vel
-            .iter()
-            .map(|&v| Vector3::from(v))
-            .collect::<Vec<_>>()
-            .into(),
-        body: frame
-            .types
-            .iter()
-            .map(|&t| t.saturating_sub(1))
-            .collect::<Vec<_>>()
-            .into(),
-        bonds,
-    };
-    Ok((scene, snap))
+    Ok((scene, Snapshot::of_frame(&frame, bonds)))
+}
+
+impl Snapshot<'static> {
+    /// The snapshot of dump frame `frame` (atoms in id order, type = body + 1) with its
+    /// intact `bonds` (0-based particle indices).
+    pub fn of_frame(frame: &dump::Frame, bonds: Vec<[u32; 2]>) -> Snapshot<'static> {
+        let vectors =
+            |v: &[[f64; 3]]| -> Vec<Vector3<f64>> { v.iter().map(|&x| Vector3::from(x)).collect() };
+        Snapshot {
+            step: frame.step,
+            pos: vectors(&frame.pos).into(),
+            vel: vectors(&frame.vel).into(),
+            body: frame
+                .types
+                .iter()
+                .map(|&t| t.saturating_sub(1))
+                .collect::<Vec<_>>()
+                .into(),
+            bonds,
+        }
+    }
 }

@@ -11,7 +11,6 @@
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 
-use nalgebra::Vector3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -399,31 +398,11 @@ fn observables(
         ));
     }
     if let Some(b) = bonds {
-        let snap = Snapshot {
-            step: last.step,
-            pos: last
-                .pos
-                .iter()
-                .map(|&x| Vector3::from(x))
-                .collect::<Vec<_>>()
-                .into(),
-            vel: last
-                .vel
-                .iter()
-                .map(|&v| Vector3::from(v))
-                .collect::<Vec<_>>()
-                .into(),
-            body: last
-                .types
-                .iter()
-                .map(|&t| t.saturating_sub(1))
-                .collect::<Vec<_>>()
-                .into(),
-            bonds: b
-                .iter()
-                .map(|&[i, j]| [(i - 1) as u32, (j - 1) as u32])
-                .collect(),
-        };
+        let bonds = b
+            .iter()
+            .map(|&[i, j]| [(i - 1) as u32, (j - 1) as u32])
+            .collect();
+        let snap = Snapshot::of_frame(last, bonds);
         let a = analyze(scene, &snap, last.step as f64 * c.dt)?;
         if let Some(cl) = &a.cloud {
             o.values.push(("v_a/v0".into(), cl.v_a_over_v0));

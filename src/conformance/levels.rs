@@ -128,14 +128,7 @@ pub fn measure(
             compare(&as_run("bound run", out.frames), reference)
         })
         .collect::<Result<Vec<Vec<Point>>, Error>>()?;
-    let largest = |f: fn(&Frame) -> &Vec<[f64; 3]>| {
-        reference
-            .frames
-            .iter()
-            .flat_map(|fr| f(fr).iter().flatten())
-            .fold(0.0f64, |m, v| m.max(v.abs()))
-    };
-    let (sx, sv) = (largest(|f| &f.pos), largest(|f| &f.vel));
+    let (sx, sv) = reference.largest();
     let u = precision.state_round_off();
     let mut b = Bound {
         steps: Vec::new(),

@@ -34,6 +34,31 @@ pub enum Colour {
     Speed,
 }
 
+/// The particles to draw, back to front: of the particles whose picture position falls in
+/// one cell of `cells_per_sigma` cells per σ (one cell per circle radius), only the
+/// front-most (smallest depth `d`), since it covers the others. The picture then draws a
+/// number of circles bounded by its own size, whatever the particle count.
+fn visible(
+    h: &[f64],
+    v: &[f64],
+    d: &[f64],
+    origin: (f64, f64),
+    cells_per_sigma: f64,
+) -> Vec<usize> {
+    let cell = |x: f64, o: f64| ((x - o) * cells_per_sigma).floor() as i64;
+    let mut front: std::collections::HashMap<(i64, i64), usize> = Default::default();
+    for i in 0..h.len() {
+        let key = (cell(h[i], origin.0), cell(v[i], origin.1));
+        let slot = front.entry(key).or_insert(i);
+        if d[i] < d[*slot] || (d[i] == d[*slot] && i < *slot) {
+            *slot = i;
+        }
+    }
+    let mut order: Vec<usize> = front.into_values().collect();
+    order.sort_by(|&i, &j| d[j].total_cmp(&d[i]).then(i.cmp(&j)));
+    order
+}
+
 /// Write the side view of `snap` to `path`.
 pub fn side_view(path: &Path, a: &Analysis, snap: &Snapshot, colour: Colour) -> Result<(), Error> {
     let axis = Vector3::from(a.impact.axis);
@@ -81,10 +106,9 @@ pub fn side_view(path: &Path, a: &Analysis, snap: &Snapshot, colour: Colour) -> 
         Colour::FragmentSize => ramp((sizes[a.label[i] as usize] as f64).ln() / biggest.ln()),
         Colour::Speed => ramp(snap.vel[i].norm() / (SPEED_TOP * a.impact.v0)),
     };
-    let mut order: Vec<usize> = (0..snap.pos.len()).collect();
     let d: Vec<f64> = snap.pos.iter().map(|p| p.dot(&depth_dir)).collect();
-    order.sort_by(|&i, &j| d[j].total_cmp(&d[i]));
     let radius = (0.5 * 1.122 * scale).max(1.0);
+    let order = visible(&h, &v, &d, (h0, v0), scale / radius);
 
     let mm_per_sigma = a.physical.map(|p| p.diameter_mm / a.impact.diameter);
     let time = match a.physical {

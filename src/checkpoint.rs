@@ -21,7 +21,10 @@
 //! storage order (count + two u32); broken bonds in breaking order (count + two u32, step
 //! u64, length f64, energy f64, defect f64). A ledger is its step (u64), time, kinetic,
 //! contact, bond, broken, total and defect (f64), momentum (3 f64), bonds and breaks (u64).
-//! Version 2 added the breaking defect.
+//! Version 2 added the breaking defect. Every per-particle array is in id order and every
+//! bond end is a particle number (id − 1), whatever order the engine stores its particles
+//! in; the engine's storage order is not saved, because it is a function of the positions
+//! at the last build and the ids (see [`crate::neighbor`]).
 //!
 //! What is not stored is derived: bodies, names and masses from the scene; the neighbour
 //! list from the positions at its last build (it is a pure function of them); energies
@@ -49,7 +52,9 @@ pub const VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 8;
 
 /// The saved state of a run at `step`. The large arrays are borrowed from the running
-/// engine when writing (no copy of the state is made) and owned when read back.
+/// engine when writing (no copy of the state is made), in its slot order with the id of
+/// each slot in `id`, and written in id order; read back, they are in id order
+/// (`id[k] = k + 1`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Checkpoint<'a> {
     /// The scene, as TOML.
@@ -72,13 +77,15 @@ pub struct Checkpoint<'a> {
     pub first: Ledger,
     /// Ledger of the last thermo row.
     pub last: Ledger,
+    /// Id of the particle in each slot of the arrays below.
+    pub id: Cow<'a, [u32]>,
     /// Positions (σ), velocities (σ/τ) and forces (ε/σ) at `step`.
     pub pos: Cow<'a, [Vector3<f64>]>,
     pub vel: Cow<'a, [Vector3<f64>]>,
     pub force: Cow<'a, [Vector3<f64>]>,
     /// Positions at the last neighbour-list build (σ).
     pub at_build: Cow<'a, [Vector3<f64>]>,
-    /// Intact bonds, in storage order.
+    /// Intact bonds between slots, in storage order.
     pub bonds: Cow<'a, [BondPair]>,
     /// Broken bonds, in the order they broke.
     pub broken: Cow<'a, [BrokenBond]>,
@@ -156,12 +163,17 @@ impl Checkpoint<'_> {
         fn f64s(p: &mut impl Write, v: f64) -> std::io::Result<()> {
             p.write_all(&v.to_bits().to_le_bytes())
         }
-        fn vecs(p: &mut impl Write, v: &[Vector3<f64>]) -> std::io::Result<()> {
-            u64s(p, v.len() as u64)?;
-            v.iter()
-                .flat_map(|x| x.iter())
-                .try_for_each(|c| f64s(p, *c))
+        let mut slot = vec![0u32; self.id.len()];
+        for (k, &id) in self.id.iter().enumerate() {
+            slot[id as usize - 1] = k as u32;
         }
+        let vecs = |p: &mut _, v: &[Vector3<f64>]| {
+            u64s(p, v.len() as u64)?;
+            slot.iter()
+                .flat_map(|&k| v[k as usize].iter())
+                .try_for_each(|c| f64s(p, *c))
+        };
+        let number = |k: u32| self.id[k as usize] - 1;
         fn ledger(p: &mut impl Write, l: &Ledger) -> std::io::Result<()> {
             u64s(p, l.step)?;
             for v in [
@@ -190,8 +202,8 @@ impl Checkpoint<'_> {
         vecs(p, &self.at_build)?;
         u64s(p, self.bonds.len() as u64)?;
         for b in self.bonds.iter() {
-            p.write_all(&b.i.to_le_bytes())?;
-            p.write_all(&b.j.to_le_bytes())?;
+            p.write_all(&number(b.i).to_le_bytes())?;
+            p.write_all(&number(b.j).to_le_bytes())?;
         }
         u64s(p, self.broken.len() as u64)?;
         for b in self.broken.iter() {
@@ -366,6 +378,7 @@ impl<'a> Reader<'a> {
         }
         Ok(Checkpoint {
             scene,
+            id: (1..=pos.len() as u32).collect::<Vec<_>>().into(),
             step,
             bonds_initial,
             builds,
@@ -497,6 +510,7 @@ mod tests {
         let v = |a: f64| Vector3::new(a, -a / 3.0, a * 1e-17);
         Checkpoint {
             scene: "name = \"é\"\n".into(),
+            id: vec![1, 2].into(),
             step: 1234,
             bonds_initial: 4,
             builds: 7,
@@ -528,6 +542,23 @@ mod tests {
         let back = Checkpoint::from_bytes(&ck.to_bytes()).unwrap();
         assert_eq!(back, ck);
         assert_eq!(back.last.bond.to_bits(), (-0.0f64).to_bits());
+    }
+
+    #[test]
+    fn arrays_are_written_in_id_order() {
+        let ck = sample();
+        let mut shuffled = ck.clone();
+        shuffled.id = vec![2, 1].into();
+        for a in [
+            &mut shuffled.pos,
+            &mut shuffled.vel,
+            &mut shuffled.force,
+            &mut shuffled.at_build,
+        ] {
+            a.to_mut().reverse();
+        }
+        shuffled.bonds = vec![BondPair { i: 1, j: 0 }].into();
+        assert_eq!(shuffled.to_bytes(), ck.to_bytes());
     }
 
     #[test]

@@ -8,7 +8,7 @@
 //! |---|---|---|
 //! | 1. initial integrate | `fix nve` `initial_integrate` | `Engine::initial_integrate`: `v += ½ dt F/m`, then `x += dt v`, particle by particle |
 //! | 2. post-integrate | `fix bond/break` `post_integrate` | `Engine::post_integrate`: break check, rule, removal, booking |
-//! | 3. neighbour decision | `neighbor->decide()`, `neighbor->build()` | `Engine::neighbor_decide`: rebuild when a particle moved more than skin/2 |
+//! | 3. neighbour decision | `neighbor->decide()`, `atom->sort()`, `neighbor->build()` | `Engine::neighbor_decide`: when a particle moved more than skin/2, move the particles to their storage order and rebuild the list |
 //! | 4. force clear | `force_clear()` | `Engine::force_clear`: `F_i = 0` |
 //! | 5. contact | `pair->compute()` | `Engine::contact`: pairs in neighbour-list order |
 //! | 6. bonds | `bond->compute()` | `Engine::bonds`: bonds in bond-list order |
@@ -28,9 +28,11 @@
 //!    `fbond = F(r)/r`, an exact `±0` when compressed).
 //!
 //! Every vector operation is per component (x, y, z), and `rsq = dx·dx + dy·dy + dz·dz`
-//! summed left to right. The neighbour list's row order is hvi-dem's own (cell order), not
+//! summed left to right. The neighbour list's row order is hvi-dem's own (storage order:
+//! neighbour cells in Morton order, by id within a cell, see [`crate::neighbor`]), not
 //! LAMMPS's, so contact sums agree with LAMMPS to round-off, not in every bit; the bond
-//! order is LAMMPS's storage order with `newton_bond on`.
+//! order is LAMMPS's storage order with `newton_bond on` (by owner id), whatever slots the
+//! particles occupy.
 //!
 //! Energies are tallied on request only, in the same loops, and returned by the step that
 //! tallied them ([`Tally`]).
@@ -50,7 +52,7 @@ use serde::Serialize;
 use crate::forces::{bond_forces, bond_forces_deferring, contact_forces, Potential};
 use crate::model::{bond_rsq, Bond, BondPair, Breaking, Contact, Material, Nominations};
 use crate::neighbor::NeighborList;
-use crate::system::{BrokenBond, System};
+use crate::system::{BrokenBond, Scratch, System};
 
 /// Wall-clock seconds spent in each stage of the step, summed over the run.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -136,8 +138,9 @@ impl BreakScratch {
 /// The state and everything one step needs. The engine does only the work the scene
 /// asks for: without bonds there is no bond stage, without breaking no break check.
 ///
-/// Invariant: `sys.force` holds the forces at `sys.pos` with the current bond list, and
-/// the neighbour list is valid for `sys.pos`; only [`Engine::step`] moves the state on.
+/// Invariant: `sys.force` holds the forces at `sys.pos` with the current bond list, the
+/// particles are in the storage order of the last neighbour build, and the neighbour list
+/// is valid for `sys.pos`; only [`Engine::step`] moves the state on.
 #[derive(Debug, Clone)]
 pub struct Engine {
     sys: System,
@@ -150,20 +153,23 @@ pub struct Engine {
     step: u64,
     times: StageTimes,
     scratch: BreakScratch,
+    moving: Scratch,
 }
 
 impl Engine {
-    /// An engine at step 0, with the neighbour list built and forces evaluated; the
-    /// potential energy at step 0 beside it.
+    /// An engine at step 0, with the particles in storage order, the neighbour list built
+    /// and forces evaluated; the potential energy at step 0 beside it. `sys` may hold its
+    /// particles in any slot order.
     pub fn new(sys: System, setup: &Setup) -> (Self, Potential) {
         let mut engine = Engine::assemble(sys, setup);
         let potential = engine.setup(None);
         (engine, potential)
     }
 
-    /// An engine continuing a run: the neighbour list is rebuilt from the positions of its
-    /// last build and forces are evaluated at `sys.pos`, so the continued run is
-    /// bit-identical to one that never stopped. The potential energy now beside it.
+    /// An engine continuing a run: the particles are sorted and the neighbour list rebuilt
+    /// from the positions of its last build (one per slot of `sys`, in any slot order) and
+    /// forces are evaluated at `sys.pos`, so the continued run is bit-identical to one that
+    /// never stopped. The potential energy now beside it.
     pub fn resume(sys: System, setup: &Setup, at: Resume) -> (Self, Potential) {
         let mut engine = Engine::assemble(sys, setup);
         engine.step = at.step;
@@ -189,16 +195,15 @@ impl Engine {
             step: 0,
             times: StageTimes::default(),
             scratch: BreakScratch::default(),
+            moving: Scratch::default(),
         }
     }
 
-    /// LAMMPS's `Verlet::setup`: build the neighbour list (from `at_build`, or the current
-    /// positions), clear and evaluate forces with energies. No break check, as in LAMMPS.
+    /// LAMMPS's `Verlet::setup`: sort the particles and build the neighbour list (at
+    /// `at_build`, or the current positions), clear and evaluate forces with energies. No
+    /// break check, as in LAMMPS.
     fn setup(&mut self, at_build: Option<&[Vector3<f64>]>) -> Potential {
-        match at_build {
-            Some(x) => self.nl.build(x),
-            None => self.nl.build(&self.sys.pos),
-        }
+        self.rebuild(at_build);
         self.force_clear();
         Potential {
             contact: self.contact(true),
@@ -346,7 +351,10 @@ impl Engine {
             let length = rsq.sqrt();
             let before = (d - (s.vel[b.i as usize] - s.vel[b.j as usize]) * self.dt).norm();
             s.broken.push(BrokenBond {
-                bond: b,
+                bond: BondPair {
+                    i: s.number(b.i as usize),
+                    j: s.number(b.j as usize),
+                },
                 step: self.step,
                 length,
                 energy: bond.energy(length),
@@ -366,15 +374,24 @@ impl Engine {
         self.scratch.breaking_now.len()
     }
 
-    /// Stage 3: rebuild the neighbour list when some particle has moved more than skin/2
-    /// since its last build. A break needs no rebuild: bonded pairs are ordinary pairs for
-    /// the contact term.
+    /// Stage 3: when some particle has moved more than skin/2 since the last build, move
+    /// the particles to their storage order and rebuild the neighbour list. A break needs
+    /// no rebuild: bonded pairs are ordinary pairs for the contact term.
     fn neighbor_decide(&mut self) {
         let clock = Instant::now();
         if self.nl.needs_rebuild(&self.sys.pos) {
-            self.nl.build(&self.sys.pos);
+            self.rebuild(None);
         }
         self.times.neighbor += clock.elapsed().as_secs_f64();
+    }
+
+    /// LAMMPS's `atom->sort()` and `neighbor->build()`: the list is built at `at` (one
+    /// position per slot; the current positions when `None`) and every particle array
+    /// moves to the storage order the build chose (forces too, though stage 4 clears them
+    /// next). The storage order depends on the positions at the build and the ids only.
+    fn rebuild(&mut self, at: Option<&[Vector3<f64>]>) {
+        let order = self.nl.build(at.unwrap_or(&self.sys.pos), &self.sys.id);
+        self.sys.permute(order, &mut self.moving);
     }
 
     /// Stage 4: `F_i = 0` for every particle.
@@ -417,8 +434,9 @@ impl Engine {
         self.times.integrate += clock.elapsed().as_secs_f64();
     }
 
-    /// The state.
-    pub fn sys(&self) -> &System {
+    /// The state, in storage order: slot `k` holds particle `id[k]`. For anything that
+    /// reads particles by id, use [`System::slots_by_id`] or [`Engine::into_sys`].
+    pub fn state(&self) -> &System {
         &self.sys
     }
 
@@ -428,21 +446,21 @@ impl Engine {
         self.sys.vel.iter_mut().for_each(|v| *v = -*v);
     }
 
-    /// Change each particle's velocity in place by `f(index, &mut v)`. Forces depend on
-    /// positions only, so the engine's invariant holds. The conformance kit injects
+    /// Change each particle's velocity in place by `f(id − 1, &mut v)`, particle by particle
+    /// in id order. Forces depend on positions only, so the engine's invariant holds. The conformance kit injects
     /// round-off this way: its bound runs scale every velocity component by `1 + u·ξ`
     /// after each step (see [`crate::conformance::levels`]).
     pub fn perturb_velocities(&mut self, mut f: impl FnMut(usize, &mut Vector3<f64>)) {
-        self.sys
-            .vel
-            .iter_mut()
-            .enumerate()
-            .for_each(|(i, v)| f(i, v));
+        for (p, k) in self.sys.slots_by_id().into_iter().enumerate() {
+            f(p, &mut self.sys.vel[k as usize]);
+        }
     }
 
-    /// The state, given up.
+    /// The state, given up, in id order (`id[k] = k + 1`).
     pub fn into_sys(self) -> System {
-        self.sys
+        let mut sys = self.sys;
+        sys.sort_by_id();
+        sys
     }
 
     /// Steps taken.
@@ -480,19 +498,22 @@ impl Engine {
         self.breaking
     }
 
-    /// First particle (0-based) with a non-finite position, velocity or force, and which.
-    pub fn first_non_finite(&self) -> Option<(usize, &'static str)> {
+    /// The lowest id with a non-finite position, velocity or force, and which.
+    pub fn first_non_finite(&self) -> Option<(u32, &'static str)> {
         let s = &self.sys;
-        (0..s.len()).find_map(|i| {
+        let bad = |i: usize| {
             if !s.pos[i].iter().all(|v| v.is_finite()) {
-                Some((i, "position"))
+                Some("position")
             } else if !s.vel[i].iter().all(|v| v.is_finite()) {
-                Some((i, "velocity"))
+                Some("velocity")
             } else if !s.force[i].iter().all(|v| v.is_finite()) {
-                Some((i, "force"))
+                Some("force")
             } else {
                 None
             }
-        })
+        };
+        (0..s.len())
+            .filter_map(|i| bad(i).map(|what| (s.id[i], what)))
+            .min()
     }
 }

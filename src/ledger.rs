@@ -33,7 +33,7 @@ impl Ledger {
     /// The ledger of `engine` now, with `potential` the energies its last step (or its
     /// setup) tallied.
     pub fn of(engine: &Engine, potential: Potential) -> Ledger {
-        let s = engine.sys();
+        let s = engine.state();
         let kinetic = 0.5 * s.mass * s.vel.iter().map(|v| v.norm_squared()).sum::<f64>();
         let momentum: Vector3<f64> = s.vel.iter().sum::<Vector3<f64>>() * s.mass;
         let broken = s.broken.iter().map(|b| b.energy).sum::<f64>();

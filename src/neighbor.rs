@@ -1,14 +1,22 @@
-//! Neighbour finding: a cell list feeding a half Verlet list with a skin.
+//! Neighbour finding: a cell list feeding a half Verlet list with a skin, and the storage
+//! order of the particles.
 //!
 //! Every pair within `r_eq + skin` is listed once, under one of its two particles. The list
 //! stays valid until some particle has moved more than `skin / 2` since the build, because
 //! then no unlisted pair can have come within `r_eq`. A bond break never forces a rebuild:
 //! bonded pairs are ordinary pairs for the contact term.
+//!
+//! **Storage order.** A build also decides where each particle is stored, as LAMMPS's atom
+//! sort does before its neighbour build: the neighbour cells in Morton (Z) order, and the
+//! particles of one cell by id. Particles that interact then sit close together in
+//! memory, so the pair and bond loops stay in cache at any size. The order is a function of
+//! the positions at the build and the ids only, never of the order before, so a run resumed
+//! from those positions sorts its particles exactly as the uninterrupted run did.
 
 use nalgebra::Vector3;
 
-/// Half neighbour list in compressed rows, one row per particle in cell order: row `s`
-/// belongs to particle `by_cell[s]` and holds `list[start[s]..start[s + 1]]`.
+/// Half neighbour list in compressed rows over particles in storage order: row `s` belongs
+/// to the particle in slot `s` and holds `list[start[s]..start[s + 1]]`.
 #[derive(Debug, Clone, Default)]
 pub struct NeighborList {
     /// Listing radius `r_eq + skin` (σ).
@@ -17,15 +25,17 @@ pub struct NeighborList {
     skin: f64,
     start: Vec<u32>,
     list: Vec<u32>,
-    /// Positions at the last build, for the displacement test.
+    /// Positions at the last build, in storage order, for the displacement test.
     at_build: Vec<Vector3<f64>>,
-    /// Particles in cell order, each particle's place in it, and each cell's first place.
-    by_cell: Vec<u32>,
-    slot_of: Vec<u32>,
+    /// The storage order of the last build: `order[s]` is the slot, before the build, of
+    /// the particle now in slot `s`.
+    order: Vec<u32>,
+    /// Each Morton-ranked cell's first slot.
     cell_start: Vec<u32>,
-    /// Scratch: each particle's cell, and positions in cell order for contiguous scans.
-    cell_of: Vec<u32>,
-    binned: Vec<Vector3<f64>>,
+    /// The Morton order of the last grid shape, kept while the shape does not change.
+    morton: Morton,
+    /// Scratch: each particle's cell rank.
+    rank_of: Vec<u32>,
     /// Number of builds so far.
     pub builds: u64,
 }
@@ -40,18 +50,10 @@ impl NeighborList {
         }
     }
 
-    /// Partners of particle `i` within the listing radius at the last build (each pair
-    /// appears under one of its two particles).
-    pub fn partners(&self, i: usize) -> &[u32] {
-        self.row(self.slot_of[i] as usize)
-    }
-
-    /// Every particle with its partners, in cell order (the order the force loop walks).
+    /// Every slot with its partners' slots, in storage order (the order the force loop
+    /// walks).
     pub fn rows(&self) -> impl Iterator<Item = (usize, &[u32])> + '_ {
-        self.by_cell
-            .iter()
-            .enumerate()
-            .map(|(s, &i)| (i as usize, self.row(s)))
+        (0..self.start.len().saturating_sub(1)).map(|s| (s, self.row(s)))
     }
 
     #[inline]
@@ -59,8 +61,9 @@ impl NeighborList {
         &self.list[self.start[s] as usize..self.start[s + 1] as usize]
     }
 
-    /// Positions at the last build. The list is a pure function of them, so rebuilding
-    /// from these restores it bit for bit, e.g. after a restart.
+    /// Positions at the last build, in storage order. The list and the order are a pure
+    /// function of them and the ids, so rebuilding from these restores both bit for bit,
+    /// e.g. after a restart.
     pub fn positions_at_build(&self) -> &[Vector3<f64>] {
         &self.at_build
     }
@@ -86,78 +89,93 @@ impl NeighborList {
         moved
     }
 
-    /// Rebuild from `pos` in O(N). Particles are binned into cubic cells at least
-    /// `radius` wide (wider when they are spread thin, so that cells never outnumber 2N)
-    /// by a counting sort, and their positions copied in cell order so that each cell is
-    /// scanned from contiguous memory. Cell by cell, each particle is paired with the
-    /// particles after it in its own cell and those in the 13 forward neighbour cells, so
-    /// each pair is found once. The result is a pure function of `pos`.
-    pub fn build(&mut self, pos: &[Vector3<f64>]) {
+    /// Rebuild in O(N) at positions `x` of particles with ids `id` (both in the current
+    /// storage order), and return the new storage order: `order[s]` is the current slot of
+    /// the particle that goes to slot `s`. The caller moves its particles accordingly; the
+    /// rows from then on are in the new slots.
+    ///
+    /// Particles are binned into cubic cells at least `radius` wide (wider when they are
+    /// spread thin, so that cells never outnumber 2N); the cells are ranked in Morton order
+    /// and the particles counting-sorted by cell rank, then by id within a cell. Cell by
+    /// cell, each particle is paired with the particles after it in its own cell and those
+    /// in the 13 forward neighbour cells, so each pair is found once. The result is a pure
+    /// function of `x` and `id`.
+    pub fn build(&mut self, x: &[Vector3<f64>], id: &[u32]) -> &[u32] {
         self.builds += 1;
-        self.at_build.clear();
-        self.at_build.extend_from_slice(pos);
         self.start.clear();
         self.list.clear();
         self.start.push(0);
-        self.by_cell.clear();
-        self.slot_of.clear();
-        if pos.is_empty() {
-            return;
+        self.order.clear();
+        self.at_build.clear();
+        if x.is_empty() {
+            return &self.order;
         }
-        let grid = Grid::of(pos, self.radius);
-        self.bin(pos, &grid);
+        let grid = Grid::of(x, self.radius);
+        if self.morton.dims != grid.dims {
+            self.morton = Morton::of(grid.dims);
+        }
+        self.sort(x, id, &grid);
         self.pair_cells(&grid);
+        &self.order
     }
 
-    /// Counting sort of the particles by cell: `by_cell`, `slot_of`, `cell_start` and the
-    /// positions in cell order, `binned`.
-    fn bin(&mut self, pos: &[Vector3<f64>], grid: &Grid) {
-        let (n, ncell) = (pos.len(), grid.cells());
-        self.cell_of.clear();
-        self.cell_of.extend(pos.iter().map(|x| grid.cell_of(x)));
+    /// The storage order: a counting sort of the particles by the Morton rank of their
+    /// cell into `order` and `cell_start`, each cell's particles then sorted by id; and the
+    /// positions at the build in that order, `at_build`.
+    fn sort(&mut self, x: &[Vector3<f64>], id: &[u32], grid: &Grid) {
+        let (n, ncell) = (x.len(), grid.cells());
+        let rank = &self.morton.rank;
+        self.rank_of.clear();
+        self.rank_of
+            .extend(x.iter().map(|p| rank[grid.cell_of(p) as usize]));
         self.cell_start.clear();
         self.cell_start.resize(ncell + 1, 0);
-        for &c in &self.cell_of {
-            self.cell_start[c as usize + 1] += 1;
+        for &r in &self.rank_of {
+            self.cell_start[r as usize + 1] += 1;
         }
-        for c in 0..ncell {
-            self.cell_start[c + 1] += self.cell_start[c];
+        for r in 0..ncell {
+            self.cell_start[r + 1] += self.cell_start[r];
         }
-        self.by_cell.resize(n, 0);
-        self.slot_of.resize(n, 0);
-        self.binned.clear();
-        self.binned.resize(n, Vector3::zeros());
-        for (i, &c) in self.cell_of.iter().enumerate() {
-            // `cell_start[c]` serves as the fill pointer of cell c, then is restored below.
-            let slot = self.cell_start[c as usize] as usize;
-            self.cell_start[c as usize] += 1;
-            self.by_cell[slot] = i as u32;
-            self.slot_of[i] = slot as u32;
-            self.binned[slot] = pos[i];
+        self.order.resize(n, 0);
+        for (i, &r) in self.rank_of.iter().enumerate() {
+            // `cell_start[r]` serves as the fill pointer of cell r, then is restored below.
+            let slot = self.cell_start[r as usize] as usize;
+            self.cell_start[r as usize] += 1;
+            self.order[slot] = i as u32;
         }
-        for c in (1..=ncell).rev() {
-            self.cell_start[c] = self.cell_start[c - 1];
+        for r in (1..=ncell).rev() {
+            self.cell_start[r] = self.cell_start[r - 1];
         }
         self.cell_start[0] = 0;
+        for r in 0..ncell {
+            let cell =
+                &mut self.order[self.cell_start[r] as usize..self.cell_start[r + 1] as usize];
+            if cell.len() > 1 {
+                cell.sort_unstable_by_key(|&i| id[i as usize]);
+            }
+        }
+        self.at_build
+            .extend(self.order.iter().map(|&i| x[i as usize]));
     }
 
-    /// The rows, cell by cell in cell order: each particle with the later particles of
+    /// The rows, cell by cell in Morton order: each particle with the later particles of
     /// its own cell, then those of the 13 forward cells in [`forward_cells`] order.
     fn pair_cells(&mut self, grid: &Grid) {
         let rsq_max = self.radius * self.radius;
         let offsets = forward_cells();
         let mut ranges = Vec::with_capacity(offsets.len());
-        for c in 0..grid.cells() {
-            let (first, end) = (self.cell_start[c] as usize, self.cell_start[c + 1] as usize);
+        for (r, &c) in self.morton.cell.iter().enumerate() {
+            let (first, end) = (self.cell_start[r] as usize, self.cell_start[r + 1] as usize);
             if first == end {
                 continue;
             }
             ranges.clear();
             let mut span = 0;
-            for cell in offsets.iter().filter_map(|&o| grid.offset(c, o)) {
+            for cell in offsets.iter().filter_map(|&o| grid.offset(c as usize, o)) {
+                let rank = self.morton.rank[cell] as usize;
                 let (a, b) = (
-                    self.cell_start[cell] as usize,
-                    self.cell_start[cell + 1] as usize,
+                    self.cell_start[rank] as usize,
+                    self.cell_start[rank + 1] as usize,
                 );
                 if a < b {
                     ranges.push(a..b);
@@ -165,20 +183,84 @@ impl NeighborList {
                 }
             }
             for s in first..end {
-                let xi = self.binned[s];
+                let xi = self.at_build[s];
                 // Branch-free: every candidate is written, and kept only if within range
                 // (about one in seven is, so a branch would mispredict often).
                 let mut len = self.list.len();
                 self.list.resize(len + span + (end - s - 1), 0);
                 for r in std::iter::once(s + 1..end).chain(ranges.iter().cloned()) {
-                    for (x, &j) in self.binned[r.clone()].iter().zip(&self.by_cell[r]) {
-                        self.list[len] = j;
+                    for (j, x) in r.clone().zip(&self.at_build[r]) {
+                        self.list[len] = j as u32;
                         len += usize::from((xi - x).norm_squared() < rsq_max);
                     }
                 }
                 self.list.truncate(len);
                 self.start.push(len as u32);
             }
+        }
+    }
+}
+
+/// Every pair of `pos` closer than `radius`, once each as `[i, j]` with `i < j`, in
+/// ascending order: for checks on a state outside the engine.
+pub fn pairs_within(pos: &[Vector3<f64>], radius: f64) -> Vec<[u32; 2]> {
+    let mut nl = NeighborList::new(radius, 0.0);
+    let ids: Vec<u32> = (0..pos.len() as u32).collect();
+    let order = nl.build(pos, &ids).to_vec();
+    let rsq = radius * radius;
+    let mut pairs: Vec<[u32; 2]> = nl
+        .rows()
+        .flat_map(|(s, row)| row.iter().map(move |&j| (s, j as usize)))
+        .filter(|&(s, j)| (nl.at_build[s] - nl.at_build[j]).norm_squared() < rsq)
+        .map(|(s, j)| {
+            let (a, b) = (order[s], order[j]);
+            [a.min(b), a.max(b)]
+        })
+        .collect();
+    pairs.sort_unstable();
+    pairs
+}
+
+/// The Morton (Z) order of the cells of a grid: `rank[c]` is the place of cell `c`
+/// (index `(z · ny + y) · nx + x`) in it and `cell[r]` the cell at place `r`.
+#[derive(Debug, Clone, Default)]
+struct Morton {
+    dims: Vector3<usize>,
+    rank: Vec<u32>,
+    cell: Vec<u32>,
+}
+
+impl Morton {
+    /// The order for `dims`: the smallest power-of-two cube holding the grid, split into
+    /// octants recursively, octants visited in Z order (x fastest, then y, then z); the
+    /// cells inside the grid are numbered as they are reached. O(cells).
+    fn of(dims: Vector3<usize>) -> Morton {
+        let cells = dims.x * dims.y * dims.z;
+        let mut m = Morton {
+            dims,
+            rank: vec![0; cells],
+            cell: Vec::with_capacity(cells),
+        };
+        let side = dims.max().next_power_of_two();
+        m.visit(Vector3::zeros(), side);
+        m
+    }
+
+    fn visit(&mut self, corner: Vector3<usize>, side: usize) {
+        let d = self.dims;
+        if corner.x >= d.x || corner.y >= d.y || corner.z >= d.z {
+            return;
+        }
+        if side == 1 {
+            let c = (corner.z * d.y + corner.y) * d.x + corner.x;
+            self.rank[c] = self.cell.len() as u32;
+            self.cell.push(c as u32);
+            return;
+        }
+        let h = side / 2;
+        for octant in 0..8 {
+            let step = Vector3::new(octant & 1, (octant >> 1) & 1, octant >> 2) * h;
+            self.visit(corner + step, h);
         }
     }
 }
@@ -265,10 +347,9 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_xoshiro::Xoshiro256PlusPlus;
 
-    #[test]
-    fn lists_exactly_the_pairs_within_radius() {
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
-        let pos: Vec<Vector3<f64>> = (0..400)
+    fn cloud(n: usize, seed: u64) -> Vec<Vector3<f64>> {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        (0..n)
             .map(|_| {
                 Vector3::new(
                     rng.random::<f64>() * 8.0,
@@ -276,26 +357,79 @@ mod tests {
                     rng.random::<f64>() * 30.0,
                 )
             })
-            .collect();
+            .collect()
+    }
+
+    #[test]
+    fn lists_exactly_the_pairs_within_radius() {
+        let pos = cloud(400, 3);
+        let ids: Vec<u32> = (1..=400).collect();
         let mut nl = NeighborList::new(1.12, 0.3);
-        nl.build(&pos);
+        let order = nl.build(&pos, &ids).to_vec();
+        let x = nl.positions_at_build().to_vec();
+        for (s, &i) in order.iter().enumerate() {
+            assert_eq!(x[s], pos[i as usize]);
+        }
+        let mut listed = vec![vec![false; 400]; 400];
+        for (s, row) in nl.rows() {
+            for &j in row {
+                let j = j as usize;
+                assert!(!listed[s][j] && !listed[j][s], "pair {s} {j} listed twice");
+                listed[s][j] = true;
+            }
+        }
         let mut brute = 0;
-        for i in 0..pos.len() {
-            for j in i + 1..pos.len() {
-                let within = (pos[i] - pos[j]).norm_squared() < 1.42 * 1.42;
-                let listed = nl.partners(i).contains(&(j as u32)) as usize
-                    + nl.partners(j).contains(&(i as u32)) as usize;
-                assert_eq!(within as usize, listed, "pair {i} {j}");
-                brute += within as usize;
+        for s in 0..400 {
+            for j in s + 1..400 {
+                let within = (x[s] - x[j]).norm_squared() < 1.42 * 1.42;
+                assert_eq!(within, listed[s][j] || listed[j][s], "pair {s} {j}");
+                brute += usize::from(within);
             }
         }
         assert_eq!(brute, nl.pair_count());
-        assert!(!nl.needs_rebuild(&pos));
-        let mut moved = pos.clone();
+        assert_eq!(pairs_within(&pos, 1.42).len(), brute);
+        assert!(!nl.needs_rebuild(&x));
+        let mut moved = x.clone();
         moved[17].x += 0.149;
         assert!(!nl.needs_rebuild(&moved));
         moved[17].x += 0.002;
         assert!(nl.needs_rebuild(&moved));
-        assert!(nl.needs_rebuild(&pos[1..]));
+        assert!(nl.needs_rebuild(&x[1..]));
+    }
+
+    #[test]
+    fn the_storage_order_depends_on_positions_and_ids_only() {
+        let pos = cloud(500, 8);
+        let ids: Vec<u32> = (1..=500).collect();
+        let mut nl = NeighborList::new(1.12, 0.3);
+        let sorted: Vec<u32> = nl
+            .build(&pos, &ids)
+            .iter()
+            .map(|&i| ids[i as usize])
+            .collect();
+        // The same particles handed over in reverse order end in the same slots.
+        let (rpos, rids): (Vec<_>, Vec<_>) =
+            pos.iter().zip(&ids).rev().map(|(p, i)| (*p, *i)).unzip();
+        let again: Vec<u32> = nl
+            .build(&rpos, &rids)
+            .iter()
+            .map(|&i| rids[i as usize])
+            .collect();
+        assert_eq!(sorted, again);
+        let mut seen = sorted.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, ids);
+    }
+
+    #[test]
+    fn morton_order_visits_every_cell_once_in_z_order() {
+        let m = Morton::of(Vector3::new(5, 3, 2));
+        assert_eq!(m.cell.len(), 30);
+        for (r, &c) in m.cell.iter().enumerate() {
+            assert_eq!(m.rank[c as usize] as usize, r);
+        }
+        // The first 2 × 2 × 2 block comes first, x fastest.
+        let first: Vec<u32> = m.cell[..8].to_vec();
+        assert_eq!(first, vec![0, 1, 5, 6, 15, 16, 20, 21]);
     }
 }

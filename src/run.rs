@@ -31,6 +31,7 @@ use crate::ledger::Ledger;
 use crate::scene::Scene;
 use crate::schedule::Schedule;
 use crate::stability::{effective_relative_speed, stability, Stability};
+use crate::system::System;
 
 /// How a run is carried out, beyond the scene.
 #[derive(Debug, Clone, Default)]
@@ -81,6 +82,30 @@ pub struct Summary {
     /// Fragments and debris cloud at the last step, for impact scenes.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub analysis: Option<crate::analysis::Analysis>,
+}
+
+/// What a summary reports of the engine, taken before it gives up its state.
+struct Counts {
+    particles: usize,
+    bonds: usize,
+    broken: usize,
+    steps: u64,
+    builds: u64,
+    times: StageTimes,
+}
+
+impl Counts {
+    fn of(engine: &Engine) -> Counts {
+        let s = engine.state();
+        Counts {
+            particles: s.len(),
+            bonds: s.bonds.len(),
+            broken: s.broken.len(),
+            steps: engine.steps_taken(),
+            builds: engine.neighbors().builds,
+            times: engine.times(),
+        }
+    }
 }
 
 /// Run `scene` to its end, writing into `out`. Every input problem is reported before
@@ -142,10 +167,10 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
         thermo::write_row(w, &first, &first)
     })?;
     if let Some(d) = files.dump.as_mut().filter(|_| job.schedule.dump_at(0)) {
-        d.put(|w| dump::write_frame(w, 0, engine.sys()))?;
+        d.put(|w| dump::write_frame(w, 0, engine.state()))?;
     }
     let progress = Progress {
-        bonds_initial: engine.sys().bonds.len(),
+        bonds_initial: engine.state().bonds.len(),
         first,
         last: first,
         max_err: 0.0,
@@ -257,10 +282,14 @@ fn restore(scene: &Scene, ck: &mut Checkpoint, shown: &str) -> Result<(Engine, S
     let same = |a: &Vector3<f64>, b: &Vector3<f64>| {
         a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
     };
-    if let Some(i) = (0..ck.force.len()).find(|&i| !same(&engine.sys().force[i], &ck.force[i])) {
+    let s = engine.state();
+    if let Some(id) = (0..s.len())
+        .map(|k| (s.id[k], &s.force[k]))
+        .find(|&(id, f)| !same(f, &ck.force[id as usize - 1]))
+        .map(|(id, _)| id)
+    {
         return Err(Error::Run(format!(
-            "{shown}: the force on particle {} recomputed at step {} differs from the saved one; this build cannot continue the run bit-identically",
-            i + 1,
+            "{shown}: the force on particle {id} recomputed at step {} differs from the saved one; this build cannot continue the run bit-identically",
             ck.step
         )));
     }
@@ -382,7 +411,7 @@ impl Job<'_> {
             }
         }
         bar.finish_and_clear();
-        self.finish(&engine, &p, &mut files, started)
+        self.finish(engine, &p, &mut files, started)
     }
 
     /// The blow-up check of a step that writes output: a non-finite position, velocity
@@ -397,28 +426,23 @@ impl Job<'_> {
     ) -> Result<(Ledger, f64), Error> {
         let (stab, dt) = (&self.stab, self.scene.run.dt);
         let tolerance = 0.05;
-        if let Some((i, what)) = engine.first_non_finite() {
-            return Err(self.failed(blow_up(
-                step,
-                i + 1,
-                &format!("non-finite {what}"),
-                stab,
-                dt,
-            )));
+        if let Some((id, what)) = engine.first_non_finite() {
+            return Err(self.failed(blow_up(step, id, &format!("non-finite {what}"), stab, dt)));
         }
         let now = Ledger::of(engine, potential);
         let err = now.relative_error(first);
         if !err.is_finite() || err > tolerance {
-            let i = engine
-                .sys()
-                .force
-                .iter()
-                .enumerate()
-                .max_by(|a, b| a.1.norm_squared().total_cmp(&b.1.norm_squared()))
-                .map_or(0, |(i, _)| i);
+            let s = engine.state();
+            let id =
+                s.id.iter()
+                    .zip(&s.force)
+                    .max_by(|a, b| {
+                        (a.1.norm_squared().total_cmp(&b.1.norm_squared())).then(b.0.cmp(a.0))
+                    })
+                    .map_or(0, |(&id, _)| id);
             return Err(self.failed(blow_up(
                 step,
-                i + 1,
+                id,
                 &format!(
                     "ledger error {err:.3e} above {tolerance} (largest force on this particle)"
                 ),
@@ -454,7 +478,7 @@ impl Job<'_> {
             ));
         }
         if let Some(d) = files.dump.as_mut().filter(|_| self.schedule.dump_at(step)) {
-            d.put(|w| dump::write_frame(w, step, engine.sys()))
+            d.put(|w| dump::write_frame(w, step, engine.state()))
                 .map_err(|e| self.kept(e, p, step))?;
         }
         Ok(())
@@ -488,7 +512,7 @@ impl Job<'_> {
         }
         bar.finish_and_clear();
         let summary = self
-            .summary(engine, p, started, None)
+            .summary(&Counts::of(engine), p, started, None)
             .map_err(|e| self.kept(e, p, step))?;
         self.write_summary(&summary)
             .map_err(|e| self.kept(e, p, step))?;
@@ -507,7 +531,7 @@ impl Job<'_> {
     /// summary, drop the checkpoints and rename `DIR.partial` to `DIR`.
     fn finish(
         &self,
-        engine: &Engine,
+        engine: Engine,
         p: &Progress,
         files: &mut Files,
         started: Instant,
@@ -518,8 +542,11 @@ impl Job<'_> {
         if let Some(d) = files.dump.as_mut() {
             d.sync().map_err(kept)?;
         }
-        let analysis = self.analyze(engine, step).map_err(kept)?;
-        let summary = self.summary(engine, p, started, analysis).map_err(kept)?;
+        // The engine gives up its state, in id order, before the analysis allocates.
+        let counts = Counts::of(&engine);
+        let sys = engine.into_sys();
+        let analysis = self.analyze(&sys, step).map_err(kept)?;
+        let summary = self.summary(&counts, p, started, analysis).map_err(kept)?;
         self.write_summary(&summary).map_err(kept)?;
         let ckdir = checkpoint::folder(&self.staging);
         fs::remove_dir_all(&ckdir).map_err(|e| kept(Error::io(&ckdir, e)))?;
@@ -540,9 +567,10 @@ impl Job<'_> {
             Some(d) => d.sync()?,
             None => 0,
         };
-        let s = engine.sys();
+        let s = engine.state();
         let ck = Checkpoint {
             scene: self.scene.to_toml(),
+            id: (&s.id[..]).into(),
             step: engine.steps_taken(),
             bonds_initial: p.bonds_initial as u64,
             builds: engine.neighbors().builds,
@@ -565,16 +593,12 @@ impl Job<'_> {
     }
 
     /// The final state's files and, for impact scenes, the fragment and debris analysis.
-    fn analyze(
-        &self,
-        engine: &Engine,
-        step: u64,
-    ) -> Result<Option<crate::analysis::Analysis>, Error> {
+    fn analyze(&self, sys: &System, step: u64) -> Result<Option<crate::analysis::Analysis>, Error> {
         let dir = &self.staging;
-        crate::analysis::write_final(dir, engine.sys(), step)?;
+        crate::analysis::write_final(dir, sys, step)?;
         match crate::analysis::Impact::of(self.scene) {
             Ok(_) => {
-                let snap = crate::analysis::snapshot_of(engine.sys(), step);
+                let snap = crate::analysis::snapshot_of(sys, step);
                 let a =
                     crate::analysis::analyze(self.scene, &snap, step as f64 * self.scene.run.dt)?;
                 a.write(dir, &snap)?;
@@ -587,33 +611,31 @@ impl Job<'_> {
     /// The summary now: complete when the run has reached its last step.
     fn summary(
         &self,
-        engine: &Engine,
+        c: &Counts,
         p: &Progress,
         started: Instant,
         analysis: Option<crate::analysis::Analysis>,
     ) -> Result<Summary, Error> {
         let wall = p.wall_before + started.elapsed().as_secs_f64();
-        let complete = engine.steps_taken() == self.scene.steps();
         Ok(Summary {
             scene: self.scene.name.clone(),
-            complete,
-            particles: engine.sys().len(),
+            complete: c.steps == self.scene.steps(),
+            particles: c.particles,
             bonds_initial: p.bonds_initial,
-            bonds_final: engine.sys().bonds.len(),
-            bonds_broken: engine.sys().broken.len(),
+            bonds_final: c.bonds,
+            bonds_broken: c.broken,
             steps: self.scene.steps(),
-            steps_done: engine.steps_taken(),
+            steps_done: c.steps,
             dt: self.scene.run.dt,
             initial: p.first,
             last: p.last,
             max_relative_ledger_error: p.max_err,
             stability: self.stab,
-            neighbor_builds: engine.neighbors().builds,
-            stage_seconds: engine.times(),
+            neighbor_builds: c.builds,
+            stage_seconds: c.times,
             output_seconds: p.output_seconds,
             wall_seconds: wall,
-            atom_steps_per_second: engine.sys().len() as f64 * engine.steps_taken() as f64
-                / wall.max(1e-9),
+            atom_steps_per_second: c.particles as f64 * c.steps as f64 / wall.max(1e-9),
             units: self.scene.units()?,
             analysis,
         })
@@ -721,7 +743,7 @@ fn finish_output(staging: &Path, out: &Path) -> Result<(), Error> {
     fs::rename(staging, out).map_err(|e| Error::io(out, e))
 }
 
-fn blow_up(step: u64, id: usize, cause: &str, stab: &Stability, dt: f64) -> Error {
+fn blow_up(step: u64, id: u32, cause: &str, stab: &Stability, dt: f64) -> Error {
     Error::Run(format!(
         "blow-up at step {step}, particle {id}: {cause}; dt = {dt} — suggested dt ≤ {:.3e}",
         stab.dt_accurate.min(dt / 4.0)

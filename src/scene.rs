@@ -17,7 +17,7 @@ use crate::error::Error;
 use crate::integrate::{Kernel, Setup};
 use crate::io::lammps_data::read_data;
 use crate::model::{BondPair, Breaking, Material};
-use crate::neighbor::NeighborList;
+use crate::neighbor::pairs_within;
 use crate::system::System;
 use crate::units::UnitsSpec;
 
@@ -467,6 +467,7 @@ impl Scene {
             sys.body_names.push(body.name.clone());
         }
         sys.force = vec![Vector3::zeros(); sys.len()];
+        sys.assign_ids();
         sys.sort_bonds();
         check_overlaps(&sys, a)?;
         Ok(sys)
@@ -654,35 +655,31 @@ fn validate_points(
 /// Refuse particles of different bodies closer than `r_eq` (they would start in contact,
 /// compressed) and particles of one body closer than 0.1 σ (a force of order 10^13).
 fn check_overlaps(sys: &System, r_eq: f64) -> Result<(), Error> {
-    let mut nl = NeighborList::new(r_eq * (1.0 - 1e-9), 0.0);
-    nl.build(&sys.pos);
-    for i in 0..sys.len() {
-        for &j in nl.partners(i) {
-            let j = j as usize;
-            let r = (sys.pos[i] - sys.pos[j]).norm();
-            let (bi, bj) = (sys.body[i] as usize, sys.body[j] as usize);
-            if bi != bj {
-                return Err(Error::field(
-                    format!("body[{}].center", bi.max(bj)),
-                    format!(
-                        "body '{}' overlaps body '{}': particles {} and {} are {r:.4}σ apart, closer than r_eq = {r_eq:.4}σ; move it further away",
-                        sys.body_names[bi.max(bj)],
-                        sys.body_names[bi.min(bj)],
-                        i + 1,
-                        j + 1
-                    ),
-                ));
-            }
-            if r < 0.1 {
-                return Err(Error::field(
-                    format!("body[{bi}].shape.positions"),
-                    format!(
-                        "particles {} and {} are {r:.3e}σ apart (< 0.1σ); separate them",
-                        i + 1,
-                        j + 1
-                    ),
-                ));
-            }
+    for [i, j] in pairs_within(&sys.pos, r_eq * (1.0 - 1e-9)) {
+        let (i, j) = (i as usize, j as usize);
+        let r = (sys.pos[i] - sys.pos[j]).norm();
+        let (bi, bj) = (sys.body[i] as usize, sys.body[j] as usize);
+        if bi != bj {
+            return Err(Error::field(
+                format!("body[{}].center", bi.max(bj)),
+                format!(
+                    "body '{}' overlaps body '{}': particles {} and {} are {r:.4}σ apart, closer than r_eq = {r_eq:.4}σ; move it further away",
+                    sys.body_names[bi.max(bj)],
+                    sys.body_names[bi.min(bj)],
+                    i + 1,
+                    j + 1
+                ),
+            ));
+        }
+        if r < 0.1 {
+            return Err(Error::field(
+                format!("body[{bi}].shape.positions"),
+                format!(
+                    "particles {} and {} are {r:.3e}σ apart (< 0.1σ); separate them",
+                    i + 1,
+                    j + 1
+                ),
+            ));
         }
     }
     Ok(())

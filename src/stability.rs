@@ -12,7 +12,7 @@
 use serde::Serialize;
 
 use crate::model::{bond_rsq, Material};
-use crate::neighbor::NeighborList;
+use crate::neighbor::pairs_within;
 use crate::system::System;
 
 /// The dt bounds of a scene (τ), and the numbers behind them.
@@ -87,14 +87,10 @@ pub fn fastest_relative_speed(vel: &[nalgebra::Vector3<f64>]) -> f64 {
 pub fn effective_relative_speed(material: &Material, sys: &System) -> f64 {
     let v_rel = fastest_relative_speed(&sys.vel);
     let contact = material.contact();
-    let mut nl = NeighborList::new(contact.cutoff(), 0.0);
-    nl.build(&sys.pos);
     let mut contact_max: f64 = 0.0;
-    for i in 0..sys.len() {
-        for &j in nl.partners(i) {
-            let r = (sys.pos[i] - sys.pos[j as usize]).norm();
-            contact_max = contact_max.max(contact.energy(r));
-        }
+    for [i, j] in pairs_within(&sys.pos, contact.cutoff()) {
+        let r = (sys.pos[i as usize] - sys.pos[j as usize]).norm();
+        contact_max = contact_max.max(contact.energy(r));
     }
     let bond = material.bond();
     let bond_max = sys

@@ -60,7 +60,7 @@ fn pair_engine(
 }
 
 fn separation(e: &Engine) -> f64 {
-    (e.sys().pos[1] - e.sys().pos[0]).norm()
+    (e.state().pos[1] - e.state().pos[0]).norm()
 }
 
 /// `φ_c(r) = 4ε[(σ/r)^12 − (σ/r)^6] + ε` for r < r_eq (ε = σ = 1), written out here so

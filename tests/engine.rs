@@ -70,7 +70,7 @@ fn isolated_impact_conserves_momentum_and_ledger() {
     let sys = scene.build().unwrap();
     let (mut engine, potential) = Engine::new(sys, &scene.setup());
     let first = Ledger::of(&engine, potential);
-    let s = engine.sys();
+    let s = engine.state();
     let p_scale: f64 = s.vel.iter().map(|v| v.norm()).sum::<f64>() * s.mass;
     let mut last = first;
     let mut worst_p: f64 = 0.0;
@@ -166,7 +166,7 @@ fn the_fused_kernel_gives_the_stage_lists_bits() {
         let ((mut a, pa), (mut b, pb)) = (start(Kernel::Stages), start(Kernel::Fused));
         assert_eq!(pa, pb, "{name}: step-0 energies");
         let bits = |e: &Engine| {
-            let s = e.sys();
+            let s = e.state();
             let v = |x: &[nalgebra::Vector3<f64>]| -> Vec<u64> {
                 x.iter()
                     .flat_map(|p| p.iter().map(|c| c.to_bits()))
@@ -187,7 +187,7 @@ fn the_fused_kernel_gives_the_stage_lists_bits() {
             if step % 25 == 0 || step == scene.steps() {
                 assert!(bits(&a) == bits(&b), "{name}: state differs at step {step}");
             }
-            let s = a.sys();
+            let s = a.state();
             redone +=
                 usize::from(s.bonds.iter().any(|bd| {
                     (s.pos[bd.i as usize] - s.pos[bd.j as usize]).norm_squared() > cutsq

@@ -270,6 +270,7 @@ proptest! {
             pos: (0..n).map(|i| Vector3::new(i as f64 * 1.1, -0.5, 1e-7)).collect(),
             vel: (0..n).map(|i| Vector3::new(0.0, i as f64, -8.6)).collect(),
             body: (0..n as u32).map(|i| i % 2).collect(),
+            id: (1..=n as u32).collect(),
             ..Default::default()
         };
         let mut buf = Vec::new();

@@ -51,21 +51,14 @@ fn force_error(
 ) -> (f64, f64) {
     let m = &r.scene.material;
     let (eps, sig) = (m.epsilon, m.sigma);
-    let mut nl = hvi_dem::neighbor::NeighborList::new(m.contact().cutoff(), 0.0);
-    nl.build(pos);
     let n = pos.len();
     let mut scale = vec![0.0f64; n];
-    for i in 0..n {
-        for &j in nl.partners(i) {
-            let j = j as usize;
-            let d = (pos[i] - pos[j]).norm();
-            if d < m.contact().cutoff() {
-                let s =
-                    48.0 * eps * sig.powi(12) / d.powi(13) + 24.0 * eps * sig.powi(6) / d.powi(7);
-                scale[i] += s;
-                scale[j] += s;
-            }
-        }
+    for [i, j] in hvi_dem::neighbor::pairs_within(pos, m.contact().cutoff()) {
+        let (i, j) = (i as usize, j as usize);
+        let d = (pos[i] - pos[j]).norm();
+        let s = 48.0 * eps * sig.powi(12) / d.powi(13) + 24.0 * eps * sig.powi(6) / d.powi(7);
+        scale[i] += s;
+        scale[j] += s;
     }
     let r0 = m.bond().rest_length();
     for b in bonds {
@@ -130,7 +123,8 @@ fn force_checks(r: &Runs) -> [(f64, f64); 2] {
         ..r.scene.setup()
     };
     let (e, _) = hvi_dem::integrate::Engine::new(sys, &setup);
-    let mine: Vec<[f64; 3]> = e.sys().force.iter().map(|f| [f.x, f.y, f.z]).collect();
+    let s = e.state();
+    let mine: Vec<[f64; 3]> = s.in_id_order(&s.force).iter().map(|&f| f.into()).collect();
     let last = force_error(r, &pos, &bonds, &mine, &r.serial.forces_last);
     [first, last]
 }

@@ -187,7 +187,7 @@ fn survivor_steps(scene: &hvi_dem::scene::Scene) -> Vec<u64> {
     (1..=scene.steps())
         .filter(|_| {
             e.step(false);
-            let s = e.sys();
+            let s = e.state();
             s.bonds
                 .iter()
                 .any(|b| (s.pos[b.i as usize] - s.pos[b.j as usize]).norm_squared() > cutsq)

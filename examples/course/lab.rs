@@ -81,8 +81,11 @@ fn integrate(scene: &Scene, mut visit: impl FnMut(&Engine, &Ledger)) -> Ledger {
     ledger
 }
 
+/// Distance between particles `i` and `j` (0-based ids).
 fn distance(e: &Engine, i: usize, j: usize) -> f64 {
-    (e.sys().pos[i] - e.sys().pos[j]).norm()
+    let s = e.state();
+    let slot = s.slots_by_id();
+    (s.pos[slot[i] as usize] - s.pos[slot[j] as usize]).norm()
 }
 
 fn run_in(scene: &Scene, scratch: &Path, name: &str) -> (Summary, PathBuf) {
@@ -256,7 +259,8 @@ fn arrivals(push: f64, probes: [usize; 2]) -> ([f64; 2], Vec<Line>) {
         engine.step(false);
         let time = step as f64 * s.run.dt;
         for (n, &k) in probes.iter().enumerate() {
-            let v = engine.sys().vel[k].x;
+            let s = engine.state();
+            let v = s.vel[s.slots_by_id()[k] as usize].x;
             lines[n].push((time, v / push));
             if t[n].is_nan() && v.abs() > 0.05 * push.abs() {
                 t[n] = time;
@@ -605,11 +609,11 @@ fn horizon() -> Lab {
     for step in 1..=s.steps() {
         a.step(false);
         b.step(false);
-        let dx = a
-            .sys()
-            .pos
+        let (sa, sb) = (a.state(), b.state());
+        let dx = sa
+            .in_id_order(&sa.pos)
             .iter()
-            .zip(&b.sys().pos)
+            .zip(&sb.in_id_order(&sb.pos))
             .map(|(p, q)| (p - q).norm())
             .fold(0.0, f64::max);
         let t = step as f64 * s.run.dt;

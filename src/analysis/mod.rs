@@ -287,13 +287,13 @@ pub fn write_final(dir: &Path, sys: &crate::system::System, step: u64) -> Result
     crate::io::atomic::write_with(&dir.join("bonds.tsv"), |w| {
         writeln!(w, "# intact bonds at step {step}: id_i id_j")?;
         for b in &sys.bonds {
-            writeln!(w, "{} {}", b.i + 1, b.j + 1)?;
+            writeln!(w, "{} {}", sys.id[b.i as usize], sys.id[b.j as usize])?;
         }
         Ok(())
     })
 }
 
-/// The snapshot of a snapshot's system (the engine's state).
+/// The snapshot of a system in id order (the state an engine gave up).
 pub fn snapshot_of(sys: &crate::system::System, step: u64) -> Snapshot<'_> {
     Snapshot {
         step,

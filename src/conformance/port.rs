@@ -93,7 +93,7 @@ pub fn run(scene: &Scene, variant: Variant, perturbation: Perturbation) -> Resul
     };
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let bias: Vec<[f64; 6]> = match perturbation {
-        Perturbation::Storage { .. } => (0..engine.sys().len())
+        Perturbation::Storage { .. } => (0..engine.state().len())
             .map(|_| std::array::from_fn(|_| rng.random_range(-1.0..=1.0)))
             .collect(),
         _ => Vec::new(),
@@ -101,7 +101,8 @@ pub fn run(scene: &Scene, variant: Variant, perturbation: Perturbation) -> Resul
     let mut before: Vec<Vector3<f64>> = Vec::new();
     for step in 1..=schedule.steps {
         if matches!(perturbation, Perturbation::Increment { .. }) {
-            before.clone_from(&engine.sys().vel);
+            // By id, as `perturb_velocities` hands the particles over.
+            before = engine.state().in_id_order(&engine.state().vel);
         }
         let tally = engine.step(schedule.thermo_at(step));
         let mut potential = tally.potential;
@@ -140,11 +141,11 @@ pub fn run(scene: &Scene, variant: Variant, perturbation: Perturbation) -> Resul
         }
         record(&mut out, &engine, &schedule, potential);
     }
-    out.bonds = engine
-        .sys()
+    let s = engine.state();
+    out.bonds = s
         .bonds
         .iter()
-        .map(|b| [b.i as u64 + 1, b.j as u64 + 1])
+        .map(|b| [s.id[b.i as usize] as u64, s.id[b.j as usize] as u64])
         .collect();
     Ok(out)
 }
@@ -180,9 +181,9 @@ fn record(
     schedule: &Schedule,
     potential: Option<crate::forces::Potential>,
 ) {
-    let (step, s) = (engine.steps_taken(), engine.sys());
+    let (step, s) = (engine.steps_taken(), engine.state());
     if schedule.dump_at(step) {
-        out.frames.push(frame(step, s));
+        out.frames.push(Frame::of(step, s));
     }
     if let Some(p) = potential.filter(|_| schedule.thermo_at(step)) {
         out.energies.push(Energies {
@@ -192,17 +193,6 @@ fn record(
             bond: p.bond,
             breaks: s.broken.len(),
         });
-    }
-}
-
-/// The dump frame of `s` at `step`: ids 1..N, type = body + 1.
-fn frame(step: u64, s: &System) -> Frame {
-    Frame {
-        step,
-        ids: (1..=s.len() as u64).collect(),
-        types: s.body.iter().map(|b| b + 1).collect(),
-        pos: s.pos.iter().map(|x| [x.x, x.y, x.z]).collect(),
-        vel: s.vel.iter().map(|v| [v.x, v.y, v.z]).collect(),
     }
 }
 

@@ -22,7 +22,8 @@ use super::float;
 use crate::neighbor::bounds;
 use crate::system::System;
 
-/// Write one frame of `sys` at `step`. The atom type is the body number (1-based).
+/// Write one frame of `sys` at `step`, rows by id whatever slots the particles occupy.
+/// The atom type is the body number (1-based).
 pub fn write_frame(w: &mut impl Write, step: u64, sys: &System) -> std::io::Result<()> {
     let (lo, hi) = bounds(&sys.pos);
     writeln!(
@@ -34,13 +35,14 @@ pub fn write_frame(w: &mut impl Write, step: u64, sys: &System) -> std::io::Resu
         writeln!(w, "{} {}", float(lo[k]), float(hi[k]))?;
     }
     writeln!(w, "ITEM: ATOMS id type x y z vx vy vz")?;
-    for i in 0..sys.len() {
-        let (x, v) = (sys.pos[i], sys.vel[i]);
+    for k in sys.slots_by_id() {
+        let k = k as usize;
+        let (x, v) = (sys.pos[k], sys.vel[k]);
         writeln!(
             w,
             "{} {} {} {} {} {} {} {}",
-            i + 1,
-            sys.body[i] + 1,
+            sys.id[k],
+            sys.body[k] + 1,
             float(x.x),
             float(x.y),
             float(x.z),
@@ -61,6 +63,22 @@ pub struct Frame {
     pub types: Vec<u32>,
     pub pos: Vec<[f64; 3]>,
     pub vel: Vec<[f64; 3]>,
+}
+
+impl Frame {
+    /// The frame of `sys` at `step`, rows by id whatever slots the particles occupy, as
+    /// [`write_frame`] writes it.
+    pub fn of(step: u64, sys: &System) -> Frame {
+        let slots = sys.slots_by_id();
+        let at = |k: &u32| *k as usize;
+        Frame {
+            step,
+            ids: slots.iter().map(|k| sys.id[at(k)] as u64).collect(),
+            types: slots.iter().map(|k| sys.body[at(k)] + 1).collect(),
+            pos: slots.iter().map(|k| sys.pos[at(k)].into()).collect(),
+            vel: slots.iter().map(|k| sys.vel[at(k)].into()).collect(),
+        }
+    }
 }
 
 /// Read every frame of a LAMMPS text dump. The `ITEM: ATOMS` line must name `id`, `x`,
@@ -275,6 +293,7 @@ mod tests {
             ],
             vel: vec![Vector3::new(1.0, 2.0, 3.0), Vector3::new(-0.5, 1e-300, 4.0)],
             body: vec![0, 1],
+            id: vec![1, 2],
             ..Default::default()
         };
         let mut buf = Vec::new();

@@ -374,31 +374,26 @@ pub fn run_hvi(scene: &Scene) -> HviRun {
     let sys = scene.build().unwrap();
     let schedule = Schedule::of(scene);
     let (mut e, potential) = Engine::new(sys, &scene.setup());
-    let frame = |e: &Engine| Frame {
-        step: e.steps_taken(),
-        ids: (1..=e.sys().len() as u64).collect(),
-        types: e.sys().body.iter().map(|b| b + 1).collect(),
-        pos: e.sys().pos.iter().map(|p| [p.x, p.y, p.z]).collect(),
-        vel: e.sys().vel.iter().map(|p| [p.x, p.y, p.z]).collect(),
-    };
+    let frame = |e: &Engine| Frame::of(e.steps_taken(), e.state());
     let bond_set = |e: &Engine| {
-        e.sys()
-            .bonds
+        let s = e.state();
+        s.bonds
             .iter()
             .map(|b| {
-                let (i, j) = (b.i as u64 + 1, b.j as u64 + 1);
+                let (i, j) = (s.id[b.i as usize] as u64, s.id[b.j as usize] as u64);
                 (i.min(j), i.max(j))
             })
             .collect::<BTreeSet<_>>()
     };
     let range = |e: &Engine, m: &mut (f64, f64)| {
-        let s = e.sys();
+        let s = e.state();
         for b in &s.bonds {
             let l = (s.pos[b.i as usize] - s.pos[b.j as usize]).norm();
             *m = (m.0.min(l), m.1.max(l));
         }
     };
-    let forces0 = e.sys().force.iter().map(|f| [f.x, f.y, f.z]).collect();
+    let s = e.state();
+    let forces0 = s.in_id_order(&s.force).iter().map(|&f| f.into()).collect();
     let mut frames = vec![frame(&e)];
     let mut bonds = vec![(0, bond_set(&e))];
     let mut thermo = vec![Ledger::of(&e, potential)];
@@ -410,7 +405,7 @@ pub fn run_hvi(scene: &Scene) -> HviRun {
         if done.breaks > 0 {
             breaks.push((step, done.breaks));
         }
-        if e.sys().len() < 10 {
+        if e.state().len() < 10 {
             range(&e, &mut bond_range);
         }
         if let Some(potential) = done.potential {

@@ -121,12 +121,11 @@ pub fn breaking_sweep(scene: &Scene, dts: &[f64], horizon: f64) -> Vec<BreakRow>
             );
             let first = Ledger::of(&e, potential);
             let mut defect = 0.0;
-            let mut before = Vec::new();
             let steps = (horizon / dt).round() as u64;
             let mut last = first;
             for _ in 1..=steps {
-                before.clone_from(&e.sys().pos);
-                let k = e.sys().broken.len();
+                let before = e.state().in_id_order(&e.state().pos);
+                let k = e.state().broken.len();
                 let potential = e.step(true).potential.unwrap();
                 last = Ledger::of(&e, potential);
                 defect += super::break_defect(&e, &before, k);
@@ -136,7 +135,7 @@ pub fn breaking_sweep(scene: &Scene, dts: &[f64], horizon: f64) -> Vec<BreakRow>
                 ledger_change: last.total - first.total,
                 defect,
                 booked_defect: last.defect,
-                breaks: e.sys().broken.len(),
+                breaks: e.state().broken.len(),
                 e0: first.total.abs(),
             }
         })

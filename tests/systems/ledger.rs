@@ -64,13 +64,12 @@ pub fn measure(case: &Case, fixed_steps: Option<u64>) -> Measured {
     let dtw = engine.dt() * omega;
     let steps = fixed_steps.unwrap_or_else(|| case.steps(engine.dt(), MAX_STEPS));
     let p0 = Vector3::from(first.momentum);
-    let mut before: Vec<Vector3<f64>> = Vec::new();
     let (mut defect, mut worst, mut max_ratio) = (0.0, f64::MIN, 0.0f64);
     let (mut p_budget, mut worst_p, mut max_p_ratio) = (0.0, f64::MIN, 0.0f64);
     let mut momentum_relative: f64 = 0.0;
     for n in 1..=steps {
-        before.clone_from(&engine.sys().pos);
-        let k = engine.sys().broken.len();
+        let before = engine.state().in_id_order(&engine.state().pos);
+        let k = engine.state().broken.len();
         let potential = engine.step(true).potential.unwrap();
         defect += break_defect(&engine, &before, k);
         let l = Ledger::of(&engine, potential);
@@ -88,7 +87,7 @@ pub fn measure(case: &Case, fixed_steps: Option<u64>) -> Measured {
         worst = worst.max(de - (C * dtw * dtw * e_int + defect + roundoff));
         max_ratio =
             max_ratio.max((de - defect).max(0.0) / (dtw * dtw * e_int).max(f64::MIN_POSITIVE));
-        let s = engine.sys();
+        let s = engine.state();
         let p_sum = s.vel.iter().map(|v| v.norm()).sum::<f64>() * s.mass;
         let f_sum = s.force.iter().map(|f| f.norm()).sum::<f64>();
         p_budget += f64::EPSILON * (p_sum + engine.dt() * f_sum);
@@ -103,11 +102,11 @@ pub fn measure(case: &Case, fixed_steps: Option<u64>) -> Measured {
         max_ratio,
         worst_momentum_excess: worst_p,
         momentum_relative,
-        breaks: engine.sys().broken.len(),
+        breaks: engine.state().broken.len(),
         report: format!(
             "{} particles, {steps} steps, dt·ω_max = {dtw:.3}, E_int = {e_int:.4e}, breaks {}, breaking defect {defect:.3e}, max (|ΔE| − D)/((dtω)² E_int) = {max_ratio:.3}, max |ΔP|/budget = {max_p_ratio:.3}",
-            engine.sys().len(),
-            engine.sys().broken.len()
+            engine.state().len(),
+            engine.state().broken.len()
         ),
     }
 }
@@ -121,7 +120,7 @@ pub fn measure(case: &Case, fixed_steps: Option<u64>) -> Measured {
 /// only up to N = 400.
 pub fn reversal_error(case: &Case, n: u64) -> (f64, f64) {
     let (mut engine, _, _) = case.engine(false);
-    let x0 = engine.sys().pos.clone();
+    let x0 = engine.state().in_id_order(&engine.state().pos);
     for _ in 0..n {
         engine.step(false);
     }
@@ -129,9 +128,9 @@ pub fn reversal_error(case: &Case, n: u64) -> (f64, f64) {
     for _ in 0..n {
         engine.step(false);
     }
-    let dx = engine
-        .sys()
-        .pos
+    let s = engine.state();
+    let dx = s
+        .in_id_order(&s.pos)
         .iter()
         .zip(&x0)
         .map(|(a, b)| (a - b).norm())

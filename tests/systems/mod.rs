@@ -195,7 +195,7 @@ impl Case {
 /// Internal energy: the ledger total minus the kinetic energy of the centre-of-mass
 /// motion (both conserved), the energy scale the integrator can disturb.
 pub fn internal_energy(engine: &Engine, ledger: &Ledger) -> f64 {
-    let s = engine.sys();
+    let s = engine.state();
     let p = Vector3::from(ledger.momentum);
     let m_total = s.mass * s.len() as f64;
     ledger.total - 0.5 * p.norm_squared() / m_total
@@ -205,12 +205,12 @@ pub fn internal_energy(engine: &Engine, ledger: &Ledger) -> f64 {
 /// kick of that step but not in the second, so of the trapezoidal work
 /// `½(F(r_{n−1}) + F(r_n))·Δr` the half `½ F(r_n)·Δr` is missing, while the ledger books
 /// the whole `φ_b(r_n)`. Returns `Σ ½ κ (r_n − r_eq) |r_n − r_{n−1}|` over the bonds that
-/// broke in the step whose start positions were `before`.
+/// broke in the step whose start positions, in id order, were `before`.
 pub fn break_defect(engine: &Engine, before: &[Vector3<f64>], first_new: usize) -> f64 {
     let Some(bond) = engine.bond() else {
         return 0.0;
     };
-    engine.sys().broken[first_new..]
+    engine.state().broken[first_new..]
         .iter()
         .map(|b| {
             let (i, j) = (b.bond.i as usize, b.bond.j as usize);

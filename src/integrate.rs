@@ -38,9 +38,11 @@
 //! tallied them ([`Tally`]).
 //!
 //! **Two kernels, one result.** [`Kernel::Stages`] runs the stage list exactly as written.
-//! [`Kernel::Fused`], the default, fuses the break check into the bond stage so that each
-//! bond's length is computed once per step, and redoes the force stages in the rare step
-//! where an over-stretched bond survives the rule; it gives the same bits, which
+//! [`Kernel::Fused`], the default, makes fewer passes over memory: stages 1, 3's
+//! displacement test and 4 run in one pass over the particles; the break check is fused
+//! into the bond stage so that each bond's length is computed once per step, and the force
+//! stages are redone in the rare step where an over-stretched bond survives the rule. It
+//! gives the same bits, which
 //! `tests/engine.rs` checks on the canonical scenes. [`Setup::kernel`] is the one place the
 //! kernel is chosen.
 
@@ -236,15 +238,18 @@ impl Engine {
         }
     }
 
-    /// The step with the break check fused into the bond stage. Neither the neighbour
+    /// The step with stages 1, 3's test and 4 in one pass, and the break check fused into
+    /// the bond stage. Neither the neighbour
     /// decision nor the contact stage depends on the bonds, so checking the bonds after
     /// them changes nothing; see `Engine::bonds_checking_breaks` for why the bond forces
     /// are the stage list's.
     fn step_fused(&mut self, tally: bool) -> Tally {
-        self.initial_integrate();
+        if self.integrate_test_clear() {
+            let clock = Instant::now();
+            self.rebuild(None);
+            self.times.neighbor += clock.elapsed().as_secs_f64();
+        }
         self.step += 1;
-        self.neighbor_decide();
-        self.force_clear();
         let contact = self.contact(tally);
         let (bond, breaks) = self.bonds_checking_breaks(tally);
         self.final_integrate();
@@ -305,6 +310,39 @@ impl Engine {
             *x += *v * dt;
         }
         self.times.integrate += clock.elapsed().as_secs_f64();
+    }
+
+    /// Stages 1, 3 and 4 in one pass over the particles, for the fused kernel: half kick
+    /// and drift as in stage 1, then the displacement test of stage 3 and the force clear
+    /// of stage 4, particle by particle. Returns whether the neighbour list must be rebuilt.
+    /// The operations and comparisons are those of the stages, so the bits are too.
+    fn integrate_test_clear(&mut self) -> bool {
+        let clock = Instant::now();
+        let (dtf, dt) = (0.5 * self.dt / self.sys.mass, self.dt);
+        let limit = self.nl.displacement_limit_sq();
+        let at_build = self.nl.positions_at_build();
+        let s = &mut self.sys;
+        assert_eq!(
+            at_build.len(),
+            s.pos.len(),
+            "the list is built for the state"
+        );
+        let mut moved = false;
+        for (((x, v), f), x0) in s
+            .pos
+            .iter_mut()
+            .zip(s.vel.iter_mut())
+            .zip(s.force.iter_mut())
+            .zip(at_build)
+        {
+            *v += *f * dtf;
+            *x += *v * dt;
+            *f = Vector3::zeros();
+            let (dx, dy, dz) = (x.x - x0.x, x.y - x0.y, x.z - x0.z);
+            moved |= dx * dx + dy * dy + dz * dz > limit;
+        }
+        self.times.integrate += clock.elapsed().as_secs_f64();
+        moved
     }
 
     /// Stage 2, `fix bond/break`: every bond with `rsq > r_cut²` at the new positions is a

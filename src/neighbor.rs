@@ -77,7 +77,7 @@ impl NeighborList {
     /// build (or there was none): the neighbour decision. Every particle is tested, with
     /// no early exit, so the loop runs branch-free.
     pub fn needs_rebuild(&self, pos: &[Vector3<f64>]) -> bool {
-        let limit = 0.25 * self.skin * self.skin;
+        let limit = self.displacement_limit_sq();
         if pos.len() != self.at_build.len() {
             return true;
         }
@@ -87,6 +87,12 @@ impl NeighborList {
             moved |= dx * dx + dy * dy + dz * dz > limit;
         }
         moved
+    }
+
+    /// The square of the displacement since the last build that calls for a rebuild,
+    /// `(skin / 2)²`.
+    pub fn displacement_limit_sq(&self) -> f64 {
+        0.25 * self.skin * self.skin
     }
 
     /// Rebuild in O(N) at positions `x` of particles with ids `id` (both in the current
@@ -163,39 +169,46 @@ impl NeighborList {
     fn pair_cells(&mut self, grid: &Grid) {
         let rsq_max = self.radius * self.radius;
         let offsets = forward_cells();
+        let (at, cell_start, morton) = (&self.at_build, &self.cell_start, &self.morton);
+        let (list, start) = (&mut self.list, &mut self.start);
+        let d = grid.dims.map(|n| n as isize);
         let mut ranges = Vec::with_capacity(offsets.len());
-        for (r, &c) in self.morton.cell.iter().enumerate() {
-            let (first, end) = (self.cell_start[r] as usize, self.cell_start[r + 1] as usize);
+        for (r, &c) in morton.cell.iter().enumerate() {
+            let (first, end) = (cell_start[r] as usize, cell_start[r + 1] as usize);
             if first == end {
                 continue;
             }
+            let c = c as isize;
+            let (cx, cy, cz) = (c % d.x, (c / d.x) % d.y, c / (d.x * d.y));
             ranges.clear();
             let mut span = 0;
-            for cell in offsets.iter().filter_map(|&o| grid.offset(c as usize, o)) {
-                let rank = self.morton.rank[cell] as usize;
-                let (a, b) = (
-                    self.cell_start[rank] as usize,
-                    self.cell_start[rank + 1] as usize,
-                );
+            for &(dz, dy, dx) in &offsets {
+                let (x, y, z) = (cx + dx, cy + dy, cz + dz);
+                if x < 0 || y < 0 || x >= d.x || y >= d.y || z >= d.z {
+                    continue;
+                }
+                let rank = morton.rank[((z * d.y + y) * d.x + x) as usize] as usize;
+                let (a, b) = (cell_start[rank] as usize, cell_start[rank + 1] as usize);
                 if a < b {
                     ranges.push(a..b);
                     span += b - a;
                 }
             }
             for s in first..end {
-                let xi = self.at_build[s];
+                let xi = at[s];
                 // Branch-free: every candidate is written, and kept only if within range
                 // (about one in seven is, so a branch would mispredict often).
-                let mut len = self.list.len();
-                self.list.resize(len + span + (end - s - 1), 0);
-                for r in std::iter::once(s + 1..end).chain(ranges.iter().cloned()) {
-                    for (j, x) in r.clone().zip(&self.at_build[r]) {
-                        self.list[len] = j as u32;
-                        len += usize::from((xi - x).norm_squared() < rsq_max);
+                let mut len = list.len();
+                list.resize(len + span + (end - s - 1), 0);
+                for range in std::iter::once(s + 1..end).chain(ranges.iter().cloned()) {
+                    for (j, x) in range.clone().zip(&at[range]) {
+                        let (dx, dy, dz) = (xi.x - x.x, xi.y - x.y, xi.z - x.z);
+                        list[len] = j as u32;
+                        len += usize::from(dx * dx + dy * dy + dz * dz < rsq_max);
                     }
                 }
-                self.list.truncate(len);
-                self.start.push(len as u32);
+                list.truncate(len);
+                start.push(len as u32);
             }
         }
     }
@@ -297,18 +310,6 @@ impl Grid {
         let d = &self.dims;
         let c = Vector3::new(c.x.min(d.x - 1), c.y.min(d.y - 1), c.z.min(d.z - 1));
         ((c.z * d.y + c.y) * d.x + c.x) as u32
-    }
-
-    /// The cell at offset `(dz, dy, dx)` from cell `c`, if inside the grid.
-    fn offset(&self, c: usize, (dz, dy, dx): (isize, isize, isize)) -> Option<usize> {
-        let d = &self.dims;
-        let (x, y, z) = (
-            (c % d.x) as isize + dx,
-            ((c / d.x) % d.y) as isize + dy,
-            (c / (d.x * d.y)) as isize + dz,
-        );
-        let inside = x >= 0 && y >= 0 && x < d.x as isize && y < d.y as isize && z < d.z as isize;
-        inside.then(|| (z as usize * d.y + y as usize) * d.x + x as usize)
     }
 }
 

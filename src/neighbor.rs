@@ -172,7 +172,10 @@ impl NeighborList {
         let (at, cell_start, morton) = (&self.at_build, &self.cell_start, &self.morton);
         let (list, start) = (&mut self.list, &mut self.start);
         let d = grid.dims.map(|n| n as isize);
-        let mut ranges = Vec::with_capacity(offsets.len());
+        // The cell's own particles, then those of its forward cells, with their slots: a
+        // particle's candidates are the entries after its own, in one contiguous run.
+        let mut near: Vec<(Vector3<f64>, u32)> = Vec::new();
+        let slots = |a: usize, b: usize| (a..b).map(|j| (at[j], j as u32));
         for (r, &c) in morton.cell.iter().enumerate() {
             let (first, end) = (cell_start[r] as usize, cell_start[r + 1] as usize);
             if first == end {
@@ -180,35 +183,34 @@ impl NeighborList {
             }
             let c = c as isize;
             let (cx, cy, cz) = (c % d.x, (c / d.x) % d.y, c / (d.x * d.y));
-            ranges.clear();
-            let mut span = 0;
+            near.clear();
+            near.extend(slots(first, end));
             for &(dz, dy, dx) in &offsets {
                 let (x, y, z) = (cx + dx, cy + dy, cz + dz);
                 if x < 0 || y < 0 || x >= d.x || y >= d.y || z >= d.z {
                     continue;
                 }
                 let rank = morton.rank[((z * d.y + y) * d.x + x) as usize] as usize;
-                let (a, b) = (cell_start[rank] as usize, cell_start[rank + 1] as usize);
-                if a < b {
-                    ranges.push(a..b);
-                    span += b - a;
-                }
+                near.extend(slots(
+                    cell_start[rank] as usize,
+                    cell_start[rank + 1] as usize,
+                ));
             }
-            for s in first..end {
-                let xi = at[s];
+            for (q, xi) in at[first..end].iter().enumerate() {
                 // Branch-free: every candidate is written, and kept only if within range
                 // (about one in seven is, so a branch would mispredict often).
-                let mut len = list.len();
-                list.resize(len + span + (end - s - 1), 0);
-                for range in std::iter::once(s + 1..end).chain(ranges.iter().cloned()) {
-                    for (j, x) in range.clone().zip(&at[range]) {
-                        let (dx, dy, dz) = (xi.x - x.x, xi.y - x.y, xi.z - x.z);
-                        list[len] = j as u32;
-                        len += usize::from(dx * dx + dy * dy + dz * dz < rsq_max);
-                    }
+                let candidates = &near[q + 1..];
+                let len = list.len();
+                list.resize(len + candidates.len(), 0);
+                let out = &mut list[len..];
+                let mut kept = 0;
+                for &(x, j) in candidates {
+                    let (dx, dy, dz) = (xi.x - x.x, xi.y - x.y, xi.z - x.z);
+                    out[kept] = j;
+                    kept += usize::from(dx * dx + dy * dy + dz * dz < rsq_max);
                 }
-                list.truncate(len);
-                start.push(len as u32);
+                list.truncate(len + kept);
+                start.push(list.len() as u32);
             }
         }
     }

@@ -74,6 +74,10 @@ pub struct Summary {
     /// was resumed; `wall_seconds` counts every leg).
     pub stage_seconds: StageTimes,
     pub output_seconds: f64,
+    /// Seconds in the step loop of the last leg: the steps and the output written between
+    /// them, not the setup before or the analysis after (what LAMMPS reports as "Loop
+    /// time").
+    pub loop_seconds: f64,
     pub wall_seconds: f64,
     pub atom_steps_per_second: f64,
     /// The reduced↔physical mapping, when the scene has `[units]`.
@@ -177,6 +181,7 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
         wall_before: 0.0,
         checkpoint: None,
         output_seconds: 0.0,
+        loop_seconds: 0.0,
     };
     job.drive(engine, progress, files, started)
 }
@@ -211,6 +216,7 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
         wall_before: ck.wall_seconds,
         checkpoint: Some(ck.step),
         output_seconds: 0.0,
+        loop_seconds: 0.0,
     };
     let job = Job {
         scene: &scene,
@@ -360,6 +366,8 @@ struct Progress {
     checkpoint: Option<u64>,
     /// Seconds spent writing output in this leg.
     output_seconds: f64,
+    /// Seconds spent in the step loop in this leg.
+    loop_seconds: f64,
 }
 
 /// The streamed outputs.
@@ -386,6 +394,7 @@ impl Job<'_> {
         }
         let bar = progress_bar(steps, self.opts.progress);
         bar.set_position(engine.steps_taken());
+        let loop_clock = Instant::now();
         for step in engine.steps_taken() + 1..=steps {
             // Every step that writes output is checked first, so no output holds a
             // non-finite value or a state past a ledger jump (NaN propagates, so a blow-up
@@ -401,6 +410,7 @@ impl Job<'_> {
                 bar.set_position(step);
             }
             p.output_seconds += output_clock.elapsed().as_secs_f64();
+            p.loop_seconds = loop_clock.elapsed().as_secs_f64();
             if step == steps {
                 break;
             }
@@ -634,6 +644,7 @@ impl Job<'_> {
             neighbor_builds: c.builds,
             stage_seconds: c.times,
             output_seconds: p.output_seconds,
+            loop_seconds: p.loop_seconds,
             wall_seconds: wall,
             atom_steps_per_second: c.particles as f64 * c.steps as f64 / wall.max(1e-9),
             units: self.scene.units()?,

@@ -14,8 +14,10 @@ exponent of hvi-dem alone from --scale-sizes, and hvi-dem's per-stage split.
 
 LAMMPS: $HVI_DEM_LMP, else target/lammps-venv/bin/lmp (`cargo test --release` creates it;
 or: python3 -m venv target/lammps-venv && target/lammps-venv/bin/pip install lammps mpich).
-Times are the integration loop (hvi-dem summary `wall_seconds`, LAMMPS "Loop time"), so
-reading the data file and building the lattice are excluded for both.
+Times are the integration loop (hvi-dem summary `loop_seconds`, LAMMPS "Loop time"): the
+steps and the output written between them, so reading the data file, building the lattice
+and the first force evaluation are excluded for both, and so is hvi-dem's end-of-run
+analysis (fragments, debris cloud, two pictures), which LAMMPS does not do.
 """
 
 import argparse
@@ -138,8 +140,8 @@ def main():
         for k in range(a.repeats):
             _, rss, _ = run_child([a.bin, "run", "scene.toml", "--out", "run", "--force"], d)
             s = json.loads((d / "run/summary.json").read_text())
-            hv.append((s["wall_seconds"], rss, s["particles"], s["bonds_broken"]))
-            splits[tag] = s["stage_seconds"] | {"output": s["output_seconds"], "total": s["wall_seconds"]}
+            hv.append((s["loop_seconds"], rss, s["particles"], s["bonds_broken"]))
+            splits[tag] = s["stage_seconds"] | {"output": s["output_seconds"], "total": s["loop_seconds"]}
             _, rss, log = run_child([lmp, "-in", "in.lammps", "-log", "log.lammps"], d / "deck", lenv)
             loop, natoms, breaks = lammps_stats(log)
             lm.append((loop, rss, natoms, breaks))
@@ -167,9 +169,9 @@ def main():
         (d / "scene.toml").write_text(text)
         _, rss, _ = run_child([a.bin, "run", "scene.toml", "--out", "run", "--force"], d)
         s = json.loads((d / "run/summary.json").read_text())
-        splits[tag] = s["stage_seconds"] | {"output": s["output_seconds"], "total": s["wall_seconds"]}
-        pts.append((s["particles"], s["wall_seconds"]))
-        say(f"| {s['particles']} | {s['wall_seconds']:.2f} | {s['atom_steps_per_second']:.3e} | {rss / 1e6:.1f} MB | {s['neighbor_builds']} |")
+        splits[tag] = s["stage_seconds"] | {"output": s["output_seconds"], "total": s["loop_seconds"]}
+        pts.append((s["particles"], s["loop_seconds"]))
+        say(f"| {s['particles']} | {s['loop_seconds']:.2f} | {s['particles'] * s['steps_done'] / s['loop_seconds']:.3e} | {rss / 1e6:.1f} MB | {s['neighbor_builds']} |")
     xs, ys = [math.log(p[0]) for p in pts], [math.log(p[1]) for p in pts]
     mx, my = statistics.mean(xs), statistics.mean(ys)
     slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)

@@ -196,3 +196,59 @@ fn the_fused_kernel_gives_the_stage_lists_bits() {
     }
     assert!(redone > 0, "no step had a surviving over-stretched bond");
 }
+
+/// The storage order is a function of the positions and ids alone: the same state handed
+/// over with its particles in reversed and in shuffled slots integrates to the same bits,
+/// particle by particle (by id), as in id order; and a running engine keeps its particles
+/// in Morton order of the neighbour cells, which here differs from id order.
+#[test]
+fn the_slot_order_given_does_not_change_a_bit() {
+    use hvi_dem::system::{Scratch, System};
+    use rand::seq::SliceRandom;
+    use rand::SeedableRng;
+    let scene = small_impact();
+    let sys = scene.build().unwrap();
+    let n = sys.len() as u32;
+    let reversed: Vec<u32> = (0..n).rev().collect();
+    let mut shuffled: Vec<u32> = (0..n).collect();
+    shuffled.shuffle(&mut rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(11));
+    let end = |order: Option<&[u32]>| -> System {
+        let mut s = sys.clone();
+        if let Some(o) = order {
+            s.permute(o, &mut Scratch::default());
+        }
+        let (mut e, _) = Engine::new(s, &scene.setup());
+        for _ in 0..scene.steps() {
+            e.step(false);
+        }
+        if order.is_none() {
+            let id = &e.state().id;
+            assert!(
+                id.windows(2).any(|w| w[0] > w[1]),
+                "storage order is id order"
+            );
+        }
+        e.into_sys()
+    };
+    let bits = |s: &System| {
+        let v = |x: &[nalgebra::Vector3<f64>]| -> Vec<u64> {
+            x.iter()
+                .flat_map(|p| p.iter().map(|c| c.to_bits()))
+                .collect()
+        };
+        (
+            s.id.clone(),
+            v(&s.pos),
+            v(&s.vel),
+            s.bonds.clone(),
+            s.broken.clone(),
+        )
+    };
+    let reference = bits(&end(None));
+    assert!(
+        !reference.4.is_empty(),
+        "no bond broke: the test would not see the rule"
+    );
+    assert!(bits(&end(Some(&reversed))) == reference, "reversed slots");
+    assert!(bits(&end(Some(&shuffled))) == reference, "shuffled slots");
+}

@@ -11,6 +11,7 @@ use clap::{Args, Parser, Subcommand};
 use hvi_dem::compare;
 use hvi_dem::error::Error;
 use hvi_dem::io::deck as lammps;
+use hvi_dem::io::native_deck::{native_deck, write_native_deck};
 use hvi_dem::run::{resume, run, run_folder, RunOptions, Summary};
 use hvi_dem::scene::{memory_estimate, Scene, DEFAULT_SCENE};
 use hvi_dem::stability::{effective_relative_speed, stability};
@@ -68,7 +69,8 @@ enum Command {
     Scene(SceneArgs),
     /// Validate a scene and print its size, memory estimate and dt bounds.
     Check(CheckArgs),
-    /// Write the LAMMPS deck of a scene: in.lammps and data.lammps.
+    /// Write the LAMMPS deck of a scene: in.lammps and data.lammps (or, with --native,
+    /// in.lammps alone).
     Deck(DeckArgs),
     /// Compare two runs' dumps frame by frame by particle id (runs: dump files or folders
     /// holding dump.lammpstrj).
@@ -151,9 +153,13 @@ struct CheckArgs {
 struct DeckArgs {
     /// Scene file (TOML).
     scene: PathBuf,
-    /// Folder to write into (created if needed; the two files are replaced).
+    /// Folder to write into (created if needed; the files are replaced).
     #[arg(long)]
     out: PathBuf,
+    /// Write in.lammps alone, in which LAMMPS builds the lattice bodies itself (no data
+    /// file; atom ids and thermal velocities are LAMMPS's own).
+    #[arg(long)]
+    native: bool,
 }
 
 #[derive(Args)]
@@ -477,14 +483,19 @@ fn interrupt_flag() -> Result<Arc<AtomicBool>, Error> {
 
 fn cmd_deck(a: DeckArgs) -> Result<(), Error> {
     let scene = Scene::load(&a.scene)?;
-    let sys = scene.build()?;
-    let deck = lammps::deck(&scene, &sys, lammps::DeckOptions::default())?;
-    lammps::write_deck(&a.out, &deck)?;
+    let (kind, atoms, bonds) = if a.native {
+        let deck = native_deck(&scene)?;
+        write_native_deck(&a.out, &deck)?;
+        ("native deck", deck.atoms as usize, deck.bonds as usize)
+    } else {
+        let sys = scene.build()?;
+        let deck = lammps::deck(&scene, &sys, lammps::DeckOptions::default())?;
+        lammps::write_deck(&a.out, &deck)?;
+        ("deck", sys.len(), sys.bonds.len())
+    };
     say!(
-        "deck of scene {}: {} atoms, {} bonds, {} steps; in {}",
+        "{kind} of scene {}: {atoms} atoms, {bonds} bonds, {} steps; in {}",
         scene.name,
-        sys.len(),
-        sys.bonds.len(),
         scene.steps(),
         a.out.display()
     );

@@ -67,48 +67,110 @@ impl Shape {
         })
     }
 
+    /// How a lattice shape selects its sites; None for explicit particles and data files.
+    /// A round shape's grid is `floor(diameter) + 1` sites across, enough for every
+    /// kept site; the radius test carries a relative slack of 1e-12 so that a site on
+    /// the surface (to round-off) is kept.
+    pub fn carving(&self) -> Option<Carving> {
+        let round = |d: f64| d.floor() as u32 + 1;
+        let r2 = |d: f64| 0.25 * d * d * (1.0 + 1e-12);
+        Some(match self {
+            Shape::Block { nx, ny, nz } => Carving {
+                n: [*nx, *ny, *nz],
+                keep: Keep::All,
+            },
+            Shape::Slab { width, layers } => Carving {
+                n: [*width, *width, *layers],
+                keep: Keep::All,
+            },
+            Shape::Disc {
+                diameter: d,
+                layers: l,
+            }
+            | Shape::Cylinder {
+                diameter: d,
+                length: l,
+            } => Carving {
+                n: [round(*d), round(*d), *l],
+                keep: Keep::Axis { r2: r2(*d) },
+            },
+            Shape::Sphere { diameter: d } => Carving {
+                n: [round(*d); 3],
+                keep: Keep::Centre { r2: r2(*d) },
+            },
+            Shape::Points { .. } | Shape::LammpsData { .. } => return None,
+        })
+    }
+
     /// The sites of this shape for lattice spacing `a` (σ). Lattice shapes are centred on
     /// the origin; sites are numbered x fastest, then y, then z, and each site owns its
     /// bonds to its +x, +y and +z neighbours. None for a data file: its sites are read
     /// from the file ([`crate::scene::Scene::sites`]).
     pub fn sites(&self, a: f64) -> Option<Sites> {
-        Some(match self {
-            Shape::Block { nx, ny, nz } => grid(a, [*nx, *ny, *nz], |_, _, _| true),
-            Shape::Slab { width, layers } => grid(a, [*width, *width, *layers], |_, _, _| true),
-            Shape::Disc { diameter, layers } => {
-                let n = diameter.floor() as u32 + 1;
-                let r2 = 0.25 * diameter * diameter * (1.0 + 1e-12);
-                grid(a, [n, n, *layers], |x, y, _| x * x + y * y <= r2)
-            }
-            Shape::Sphere { diameter } => {
-                let n = diameter.floor() as u32 + 1;
-                let r2 = 0.25 * diameter * diameter * (1.0 + 1e-12);
-                grid(a, [n, n, n], |x, y, z| x * x + y * y + z * z <= r2)
-            }
-            Shape::Cylinder { diameter, length } => {
-                let n = diameter.floor() as u32 + 1;
-                let r2 = 0.25 * diameter * diameter * (1.0 + 1e-12);
-                grid(a, [n, n, *length], |x, y, _| x * x + y * y <= r2)
-            }
+        if let Some(c) = self.carving() {
+            return Some(c.sites(a));
+        }
+        match self {
             Shape::Points {
                 positions,
                 velocities,
                 bonds,
-            } => Sites {
+            } => Some(Sites {
                 offsets: positions.clone(),
                 bonds: bonds.clone(),
                 velocities: velocities.clone(),
-            },
-            Shape::LammpsData { .. } => return None,
-        })
+            }),
+            _ => None,
+        }
     }
 }
 
-/// Sites of an `n[0] × n[1] × n[2]` grid centred on the origin, kept where `inside`
-/// (called with coordinates in lattice spacings) holds, with nearest-neighbour bonds.
-fn grid(a: f64, n: [u32; 3], inside: impl Fn(f64, f64, f64) -> bool) -> Sites {
-    let [nx, ny, nz] = n.map(|v| v as usize);
-    let centre = n.map(|v| (v as f64 - 1.0) / 2.0);
+/// A lattice shape as an `n[0] × n[1] × n[2]` grid of sites centred on the origin, site
+/// `(i, j, k)` at `(i − (n[0]−1)/2, j − (n[1]−1)/2, k − (n[2]−1)/2)` lattice spacings,
+/// and the rule that keeps some of them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Carving {
+    pub n: [u32; 3],
+    pub keep: Keep,
+}
+
+/// Which sites of the grid a shape keeps (coordinates in lattice spacings).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Keep {
+    /// Every site.
+    All,
+    /// The sites with `x² + y² ≤ r2`: within a distance of the z axis.
+    Axis { r2: f64 },
+    /// The sites with `x² + y² + z² ≤ r2`: within a distance of the centre.
+    Centre { r2: f64 },
+}
+
+impl Keep {
+    /// Whether the site at `(x, y, z)` lattice spacings from the centre is kept.
+    pub fn keeps(&self, x: f64, y: f64, z: f64) -> bool {
+        match *self {
+            Keep::All => true,
+            Keep::Axis { r2 } => x * x + y * y <= r2,
+            Keep::Centre { r2 } => x * x + y * y + z * z <= r2,
+        }
+    }
+}
+
+impl Carving {
+    /// Offset (lattice spacings) of grid index `i` along `axis` from the centre.
+    pub fn offset(&self, axis: usize, i: u32) -> f64 {
+        i as f64 - (self.n[axis] as f64 - 1.0) / 2.0
+    }
+
+    /// The sites kept, for lattice spacing `a` (σ), as [`Shape::sites`] numbers them.
+    pub fn sites(self, a: f64) -> Sites {
+        grid(a, self)
+    }
+}
+
+/// The sites `c` keeps, scaled by the spacing `a`, with nearest-neighbour bonds.
+fn grid(a: f64, c: Carving) -> Sites {
+    let [nx, ny, nz] = c.n.map(|v| v as usize);
     let mut index = vec![u32::MAX; nx * ny * nz];
     let mut offsets = Vec::new();
     let cell = |i: usize, j: usize, k: usize| (k * ny + j) * nx + i;
@@ -116,11 +178,11 @@ fn grid(a: f64, n: [u32; 3], inside: impl Fn(f64, f64, f64) -> bool) -> Sites {
         for j in 0..ny {
             for i in 0..nx {
                 let (x, y, z) = (
-                    i as f64 - centre[0],
-                    j as f64 - centre[1],
-                    k as f64 - centre[2],
+                    c.offset(0, i as u32),
+                    c.offset(1, j as u32),
+                    c.offset(2, k as u32),
                 );
-                if inside(x, y, z) {
+                if c.keep.keeps(x, y, z) {
                     index[cell(i, j, k)] = offsets.len() as u32;
                     offsets.push([x * a, y * a, z * a]);
                 }

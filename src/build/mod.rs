@@ -3,5 +3,5 @@
 mod lattice;
 mod velocity;
 
-pub use lattice::{Shape, Sites};
+pub use lattice::{Carving, Keep, Shape, Sites};
 pub use velocity::seed_velocities;

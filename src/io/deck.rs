@@ -38,29 +38,41 @@ pub struct DeckOptions {
 /// The deck for `scene`, whose built initial state is `sys`. A scene using the `all`
 /// break rule is refused: `fix bond/break` breaks at most one bond per atom per step.
 pub fn deck(scene: &Scene, sys: &System, opts: DeckOptions) -> Result<Deck, Error> {
-    if let Some(b) = &scene.breaking {
-        if b.rule == BreakRule::All {
-            return Err(Error::field(
-                "breaking.rule",
-                "= \"all\": LAMMPS cannot express it (fix bond/break breaks at most one bond per atom per step); use rule = \"lammps\" to write a deck",
-            ));
-        }
-    }
+    expressible(scene)?;
     Ok(Deck {
         input: input_script(scene, sys, opts),
         data: data_file(scene, sys),
     })
 }
 
+/// Refuse a scene using the `all` break rule: LAMMPS cannot express it.
+pub(super) fn expressible(scene: &Scene) -> Result<(), Error> {
+    match &scene.breaking {
+        Some(b) if b.rule == BreakRule::All => Err(Error::field(
+            "breaking.rule",
+            "= \"all\": LAMMPS cannot express it (fix bond/break breaks at most one bond per atom per step); use rule = \"lammps\" to write a deck",
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Write `in.lammps` and `data.lammps` into `dir` (created if needed).
 pub fn write_deck(dir: &Path, deck: &Deck) -> Result<(), Error> {
+    write_files(
+        dir,
+        &[("in.lammps", &deck.input), ("data.lammps", &deck.data)],
+    )
+}
+
+/// Write the files `(name, text)` into `dir` (created if needed), each atomically.
+pub(super) fn write_files(dir: &Path, files: &[(&str, &str)]) -> Result<(), Error> {
     std::fs::create_dir_all(dir).map_err(|e| {
         Error::Input(format!(
             "--out {}: cannot create it: {e}; choose a writable folder",
             dir.display()
         ))
     })?;
-    for (name, text) in [("in.lammps", &deck.input), ("data.lammps", &deck.data)] {
+    for (name, text) in files {
         crate::io::atomic::write(&dir.join(name), text.as_bytes())?;
     }
     Ok(())
@@ -86,6 +98,19 @@ fn input_script(scene: &Scene, sys: &System, opts: DeckOptions) -> String {
 
 /// Units, atom style, boundaries, atom order, `newton`, ghost cutoff and `read_data`.
 fn system_lines(scene: &Scene, sys: &System, bonded: bool, line: &mut impl FnMut(String)) {
+    setting_lines(scene, bonded, line);
+    if bonded {
+        let n = special_partners(sys.len(), sys.bonds.iter().map(|b| (b.i, b.j)));
+        special_room_lines(n, line);
+        line(format!("read_data data.lammps extra/special/per/atom {n}"));
+    } else {
+        line("read_data data.lammps".into());
+    }
+}
+
+/// Units, atom style, boundaries, atom order, `newton` and ghost cutoff: the lines before
+/// the atoms exist.
+pub(super) fn setting_lines(scene: &Scene, bonded: bool, line: &mut impl FnMut(String)) {
     let (m, r) = (&scene.material, &scene.run);
     let breaking = scene.breaking.filter(|_| bonded);
     line("units lj".into());
@@ -108,26 +133,36 @@ fn system_lines(scene: &Scene, sys: &System, bonded: bool, line: &mut impl FnMut
             float(2.0 * longest + r.skin)
         ));
     }
-    if bonded {
-        // `fix bond/break` rewrites an atom's 1-2, 1-3 and 1-4 lists after a break
-        // (`rebuild_special_one`) into arrays sized at the last full build, without a
-        // bound check. Sized while `special_bonds lj/coul 1 1 1` is in force (it keeps
-        // 1-2 partners only) they overflow and the heap is corrupted after the first
-        // break. Reserving room for every 1-2, 1-3 and 1-4 partner makes the deck safe
-        // whichever of `special_bonds` and `read_data` comes first.
-        let n = special_partners(sys);
-        line(format!(
-            "# extra/special/per/atom {n}: room for the {n} 1-2, 1-3 and 1-4 partners an atom has at most;"
-        ));
-        line("# fix bond/break rewrites those lists after a break with no bound check".into());
-        line(format!("read_data data.lammps extra/special/per/atom {n}"));
-    } else {
-        line("read_data data.lammps".into());
-    }
+}
+
+/// The comment on `extra/special/per/atom n`. `fix bond/break` rewrites an atom's 1-2,
+/// 1-3 and 1-4 lists after a break (`rebuild_special_one`) into arrays sized at the last
+/// full build, without a bound check. Sized while `special_bonds lj/coul 1 1 1` is in
+/// force (it keeps 1-2 partners only) they overflow and the heap is corrupted after the
+/// first break. Reserving room for every 1-2, 1-3 and 1-4 partner makes the deck safe
+/// whichever of `special_bonds` and the atoms comes first.
+pub(super) fn special_room_lines(n: usize, line: &mut impl FnMut(String)) {
+    line(format!(
+        "# extra/special/per/atom {n}: room for the {n} 1-2, 1-3 and 1-4 partners an atom has at most;"
+    ));
+    line("# fix bond/break rewrites those lists after a break with no bound check".into());
+}
+
+/// Bonded pairs interact through the contact term too, as in hvi-dem.
+pub(super) fn special_bonds_line() -> String {
+    "special_bonds lj/coul 1.0 1.0 1.0".into()
+}
+
+/// The box of a deck around atoms spanning `lo..hi`. Shrink-wrapped boundaries with a
+/// minimum (`boundary m m m`): the box follows the atoms but never gets smaller than this
+/// one, at least 4 σ across, so that LAMMPS can bin even a flat or one-particle-thick
+/// scene.
+pub(super) fn box_bounds(lo: [f64; 3], hi: [f64; 3]) -> [[f64; 2]; 3] {
+    std::array::from_fn(|k| [(lo[k] - 2.0).floor(), (hi[k] + 2.0).ceil()])
 }
 
 /// The two terms, breaking, the neighbour list and the integrator.
-fn physics_lines(scene: &Scene, bonded: bool, line: &mut impl FnMut(String)) {
+pub(super) fn physics_lines(scene: &Scene, bonded: bool, line: &mut impl FnMut(String)) {
     let (m, r) = (&scene.material, &scene.run);
     let cut = m.contact().cutoff();
     line(format!("pair_style lj/cut {}", float(cut)));
@@ -138,7 +173,7 @@ fn physics_lines(scene: &Scene, bonded: bool, line: &mut impl FnMut(String)) {
     ));
     line("pair_modify shift yes".into());
     if bonded {
-        line("special_bonds lj/coul 1.0 1.0 1.0".into());
+        line(special_bonds_line());
         line("bond_style lepton".into());
         line(format!(
             "bond_coeff 1 {} 0.5*{}*step(r)*r^2",
@@ -156,7 +191,12 @@ fn physics_lines(scene: &Scene, bonded: bool, line: &mut impl FnMut(String)) {
 }
 
 /// Thermo, dump and the run, on hvi-dem's schedule.
-fn output_lines(scene: &Scene, bonded: bool, opts: DeckOptions, line: &mut impl FnMut(String)) {
+pub(super) fn output_lines(
+    scene: &Scene,
+    bonded: bool,
+    opts: DeckOptions,
+    line: &mut impl FnMut(String),
+) {
     let mut thermo = "step pe ke etotal evdwl".to_string();
     if bonded {
         thermo.push_str(" ebond bonds");
@@ -188,21 +228,20 @@ fn output_lines(scene: &Scene, bonded: bool, opts: DeckOptions, line: &mut impl 
 /// An interior site of the simple cubic lattice with nearest-neighbour bonds has 62 —
 /// the sites at lattice (Manhattan) distance 1, 2 and 3: 6 + 18 + 38 (6 of the form
 /// (±3,0,0), 24 (±2,±1,0), 8 (±1,±1,±1)). Breaking only removes bonds, so no rebuild
-/// after a break lists more than this.
-fn special_partners(sys: &System) -> usize {
-    let n = sys.len();
+/// after a break lists more than this. `bonds` are pairs of indices into `0..n`.
+pub(super) fn special_partners(n: usize, bonds: impl Iterator<Item = (u32, u32)> + Clone) -> usize {
     let mut start = vec![0usize; n + 1];
-    for b in &sys.bonds {
-        start[b.i as usize + 1] += 1;
-        start[b.j as usize + 1] += 1;
+    for (i, j) in bonds.clone() {
+        start[i as usize + 1] += 1;
+        start[j as usize + 1] += 1;
     }
     for k in 0..n {
         start[k + 1] += start[k];
     }
     let mut fill = start.clone();
     let mut adj = vec![0u32; start[n]];
-    for b in &sys.bonds {
-        for (a, c) in [(b.i, b.j), (b.j, b.i)] {
+    for (i, j) in bonds {
+        for (a, c) in [(i, j), (j, i)] {
             adj[fill[a as usize]] = c;
             fill[a as usize] += 1;
         }
@@ -249,17 +288,9 @@ fn data_file(scene: &Scene, sys: &System) -> String {
         let _ = writeln!(s, "{} bonds", sys.bonds.len());
         let _ = writeln!(s, "1 bond types");
     }
-    // Shrink-wrapped boundaries with a minimum (`boundary m m m`): the box follows the
-    // atoms but never gets smaller than this one, at least 4 σ across, so that LAMMPS can
-    // bin even a flat or one-particle-thick scene.
     let _ = writeln!(s);
-    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-        let _ = writeln!(
-            s,
-            "{} {} {axis}lo {axis}hi",
-            float((lo[k] - 2.0).floor()),
-            float((hi[k] + 2.0).ceil())
-        );
+    for (axis, [l, h]) in ["x", "y", "z"].iter().zip(box_bounds(lo.into(), hi.into())) {
+        let _ = writeln!(s, "{} {} {axis}lo {axis}hi", float(l), float(h));
     }
     let _ = writeln!(s, "\nMasses\n");
     for t in 1..=types {
@@ -340,13 +371,18 @@ mod tests {
     fn special_partners_count_three_bonds_out() {
         let block = |n: u32| {
             let text = format!("name = \"b\"\n[run]\ndt = 0.001\nsteps = 1\n[[body]]\nname = \"b\"\nshape = {{ kind = \"block\", nx = {n}, ny = {n}, nz = {n} }}\n");
-            special_partners(&Scene::from_toml(&text, "b").unwrap().build().unwrap())
+            let sys = Scene::from_toml(&text, "b").unwrap().build().unwrap();
+            special_partners(sys.len(), sys.bonds.iter().map(|b| (b.i, b.j)))
         };
         // 7³: the centre site has its whole 62-site ball; 2³: the other 7 sites
         assert_eq!(block(7), 62);
         assert_eq!(block(2), 7);
         let s = scene(100.0, ", bonds = [[1, 0]]", "");
-        assert_eq!(special_partners(&s.build().unwrap()), 1);
+        let sys = s.build().unwrap();
+        assert_eq!(
+            special_partners(sys.len(), sys.bonds.iter().map(|b| (b.i, b.j))),
+            1
+        );
     }
 
     #[test]

@@ -5,6 +5,7 @@ pub mod deck;
 pub mod dump;
 pub mod input;
 pub mod lammps_data;
+pub mod native_deck;
 pub mod thermo;
 
 /// A float as the shortest text that reads back to the same `f64`: plain decimals for

@@ -212,7 +212,6 @@ pub fn run_lammps_edited(
     mode: Mode,
     edit: impl Fn(&mut hvi_dem::io::deck::Deck),
 ) -> LammpsRun {
-    let l = lammps();
     let mut d =
         deck(scene, sys, DeckOptions { forces: true }).expect("the canonical scenes have decks");
     edit(&mut d);
@@ -229,6 +228,34 @@ pub fn run_lammps_edited(
     }
     let _ = std::fs::remove_dir_all(dir);
     write_deck(dir, &d).unwrap();
+    let log = run_in(dir, mode);
+    let text = std::fs::read_to_string(dir.join("dump.lammpstrj")).unwrap();
+    let run = Run {
+        origin: dir.join("dump.lammpstrj").display().to_string(),
+        frames: hvi_dem::io::dump::read_frames(text.as_bytes(), "lammps dump").unwrap(),
+        dt: Some(scene.run.dt),
+    };
+    let bonds = if bonded {
+        read_local_bonds(&std::fs::read_to_string(dir.join("bonds.local")).unwrap())
+    } else {
+        run.frames
+            .iter()
+            .map(|f| (f.step, BTreeSet::new()))
+            .collect()
+    };
+    LammpsRun {
+        forces0: frame_forces(&text, false),
+        forces_last: frame_forces(&text, true),
+        bonds,
+        thermo: read_thermo(&log),
+        run,
+    }
+}
+
+/// Run `in.lammps` in `dir` (log in `log.lammps`); panics with the setup command when
+/// LAMMPS cannot run or the log holds an error. Returns the log.
+pub fn run_in(dir: &Path, mode: Mode) -> String {
+    let l = lammps();
     let mut cmd = match mode {
         Mode::Serial => l.command(&l.lmp),
         Mode::TwoRanks => {
@@ -261,27 +288,7 @@ pub fn run_lammps_edited(
             .collect::<Vec<_>>()
             .join("\n")
     );
-    let text = std::fs::read_to_string(dir.join("dump.lammpstrj")).unwrap();
-    let run = Run {
-        origin: dir.join("dump.lammpstrj").display().to_string(),
-        frames: hvi_dem::io::dump::read_frames(text.as_bytes(), "lammps dump").unwrap(),
-        dt: Some(scene.run.dt),
-    };
-    let bonds = if bonded {
-        read_local_bonds(&std::fs::read_to_string(dir.join("bonds.local")).unwrap())
-    } else {
-        run.frames
-            .iter()
-            .map(|f| (f.step, BTreeSet::new()))
-            .collect()
-    };
-    LammpsRun {
-        forces0: frame_forces(&text, false),
-        forces_last: frame_forces(&text, true),
-        bonds,
-        thermo: read_thermo(&log),
-        run,
-    }
+    log
 }
 
 /// `fx fy fz` columns of the first (or last) frame of a dump, in id order.
@@ -308,7 +315,7 @@ fn frame_forces(text: &str, last: bool) -> Vec<[f64; 3]> {
 }
 
 /// Frames of a `dump local` of `batom1 batom2`: the bond set at each step.
-fn read_local_bonds(text: &str) -> Vec<(u64, BTreeSet<(u64, u64)>)> {
+pub fn read_local_bonds(text: &str) -> Vec<(u64, BTreeSet<(u64, u64)>)> {
     let lines: Vec<&str> = text.lines().collect();
     let mut out = Vec::new();
     let mut k = 0;

@@ -508,6 +508,25 @@ mod tests {
     }
 
     #[test]
+    fn bodies_closer_than_r_eq_are_refused_as_the_build_refuses_them() {
+        let two = |z: f64| {
+            scene(&format!("[[body]]\nname = \"a\"\nshape = {{ kind = \"block\", nx = 3, ny = 3, nz = 3 }}\n[[body]]\nname = \"b\"\nshape = {{ kind = \"sphere\", diameter = 3.0 }}\ncenter = [0.0, 0.0, {z}]\n"))
+        };
+        // The sphere (diameter 3: a 2×2×2 cube of sites at half-integer offsets) sits
+        // g spacings above the block's top layer: at g = 1.5 the boxes are apart; at 0.9
+        // they are not, but the nearest pair is sqrt(0.5 + 0.81) = 1.14 spacings apart;
+        // at 0.5 it is sqrt(0.5 + 0.25) = 0.87 and the scene is refused as the build does.
+        let a = 2f64.powf(1.0 / 6.0);
+        for (g, apart) in [(1.5, true), (0.9, true), (0.5, false)] {
+            let s = two((1.5 + g) * a);
+            let built = s.build().map(|_| ()).map_err(|e| e.to_string());
+            assert_eq!(built.is_ok(), apart, "g = {g}");
+            let native = native_deck(&s).map(|_| ()).map_err(|e| e.to_string());
+            assert_eq!(native, built, "g = {g}");
+        }
+    }
+
+    #[test]
     fn seeds_are_positive_32_bit_and_differ_by_body() {
         assert_eq!(lammps_seed(0, 0), 1);
         assert_eq!(lammps_seed(0, 1), 2);

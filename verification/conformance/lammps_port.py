@@ -3,7 +3,7 @@
 run-lammps.sh and wrong-ports.sh use (standard library only).
 
     lammps_port.py runs DIR                    run folders of suite DIR (CASE or CASE/member-K)
-    lammps_port.py prepare DIR RUN OUT         OUT/in.lammps + data.lammps, ready to run
+    lammps_port.py prepare DIR RUN OUT         OUT/in.lammps + data.lammps (if read), ready to run
     lammps_port.py convert DIR RUN OUT         OUT/log.lammps, bonds.local -> energies.tsv, bonds.tsv
     lammps_port.py wrong X SRC DST             copy suite SRC to DST with fault X in every deck
 
@@ -129,7 +129,8 @@ def prepare(suite, run, out):
                   f"dump PORTBONDS all local {steps} bonds.local c_PORTBONDS[1] c_PORTBONDS[2]"]
     lines[runs_at[0]:runs_at[0]] = ["# added by verification/conformance/run-lammps.sh"] + extra
     os.makedirs(out, exist_ok=True)
-    shutil.copyfile(os.path.join(src, "data.lammps"), os.path.join(out, "data.lammps"))
+    if any(ln.split()[:1] == ["read_data"] for ln in lines):  # a native deck has none
+        shutil.copyfile(os.path.join(src, "data.lammps"), os.path.join(out, "data.lammps"))
     write_atomic(os.path.join(out, "in.lammps"), "\n".join(lines) + "\n")
 
 

@@ -242,9 +242,9 @@ fn discs_of_whole_and_fractional_diameter() {
 
 #[test]
 fn spheres_with_sites_on_the_surface() {
-    // diameter 6: (3,0,0) and (2,2,1) lie on the surface; 5.5: an even grid, 2: seven sites, 0.5: one
+    // diameter 6: (3,0,0) and (2,2,1) lie on the surface; 5.5: an even grid, 2: seven sites, 0.5: one (warm: no thermal velocity)
     let s = scene(
-        "[[body]]\nname = \"s6\"\nshape = { kind = \"sphere\", diameter = 6.0 }\ntemperature = 0.3\n[[body]]\nname = \"s55\"\nshape = { kind = \"sphere\", diameter = 5.5 }\ncenter = [12.0, -3.3, 0.7]\nvelocity = [0.0, 0.0, -4.0]\n[[body]]\nname = \"s2\"\nshape = { kind = \"sphere\", diameter = 2.0 }\ncenter = [-9.0, 0.0, 0.0]\n[[body]]\nname = \"s05\"\nshape = { kind = \"sphere\", diameter = 0.5 }\ncenter = [-9.0, 9.0, 9.0]\n",
+        "[[body]]\nname = \"s6\"\nshape = { kind = \"sphere\", diameter = 6.0 }\ntemperature = 0.3\n[[body]]\nname = \"s55\"\nshape = { kind = \"sphere\", diameter = 5.5 }\ncenter = [12.0, -3.3, 0.7]\nvelocity = [0.0, 0.0, -4.0]\n[[body]]\nname = \"s2\"\nshape = { kind = \"sphere\", diameter = 2.0 }\ncenter = [-9.0, 0.0, 0.0]\n[[body]]\nname = \"s05\"\nshape = { kind = \"sphere\", diameter = 0.5 }\ncenter = [-9.0, 9.0, 9.0]\ntemperature = 0.3\nvelocity = [1.0, 0.0, 0.0]\n",
         BONDED,
     );
     check("sphere", &s, Mode::Serial);

@@ -33,7 +33,8 @@ pub struct NativeDeck {
 
 /// The native deck of `scene`. Every body must be a lattice shape; a scene using the
 /// `all` break rule is refused as for the data deck. Memory does not grow with the scene:
-/// the sites are counted, not stored.
+/// the sites are counted, not stored (unless two bodies' boxes of sites come within
+/// r_eq: then the scene is built to check that they keep apart).
 pub fn native_deck(scene: &Scene) -> Result<NativeDeck, Error> {
     expressible(scene)?;
     let mut bodies = Vec::with_capacity(scene.bodies.len());
@@ -82,7 +83,7 @@ pub fn native_deck(scene: &Scene) -> Result<NativeDeck, Error> {
     if bonded {
         bond_lines(scene, &bodies, &mut line);
     }
-    velocity_lines(scene, &mut line);
+    velocity_lines(scene, &bodies, &mut line);
     output_lines(scene, bonded, DeckOptions::default(), &mut line);
     let kappa = scene.material.kappa;
     Ok(NativeDeck {
@@ -339,11 +340,13 @@ fn bond_lines(scene: &Scene, bodies: &[(Carving, Survey)], line: &mut impl FnMut
 /// Gaussian per component from a generator reset by each atom's position (`loop geom`:
 /// the same velocities on any number of ranks), removes the drift (`mom yes`) and scales
 /// to T over the body's 3N − 3 degrees of freedom — hvi-dem's drift-free draw has that
-/// temperature on average. `velocity set ... sum yes` then adds the bulk velocity.
-fn velocity_lines(scene: &Scene, line: &mut impl FnMut(String)) {
-    for (k, body) in scene.bodies.iter().enumerate() {
+/// temperature on average. A one-atom body has no thermal degree of freedom (hvi-dem's
+/// drift-free draw is 0 there; LAMMPS would scale by T/0) and gets none. `velocity set
+/// ... sum yes` then adds the bulk velocity.
+fn velocity_lines(scene: &Scene, bodies: &[(Carving, Survey)], line: &mut impl FnMut(String)) {
+    for (k, (body, (_, s))) in scene.bodies.iter().zip(bodies).enumerate() {
         let t = k + 1;
-        if body.temperature > 0.0 {
+        if body.temperature > 0.0 && s.sites > 1 {
             line(format!(
                 "velocity B{t} create {} {} dist gaussian mom yes rot no loop geom",
                 float(body.temperature),

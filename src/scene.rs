@@ -424,12 +424,19 @@ impl Scene {
             validate_shape(&format!("{at}.shape"), &b.shape)?;
             estimate += self.particle_count(k)?;
         }
-        fits_in_memory(estimate)
+        fits_the_index(estimate)
     }
 
     /// Build the initial state: lattice sites, bonds within each body, velocities. Fails
     /// when bodies overlap or explicit particles coincide.
     pub fn build(&self) -> Result<System, Error> {
+        // Lattice and point bodies only: a data file's particles are already in memory.
+        let estimate = self
+            .bodies
+            .iter()
+            .filter_map(|b| b.shape.estimated_count())
+            .sum();
+        fits_in_memory(estimate)?;
         let m = &self.material;
         let a = m.r_eq();
         let mut sys = System {
@@ -479,15 +486,21 @@ impl Scene {
     }
 }
 
-/// Refuse `estimate` particles when the engine cannot index them or the machine cannot
-/// hold them.
-fn fits_in_memory(estimate: f64) -> Result<(), Error> {
+/// Refuse `estimate` particles when the engine cannot index them.
+fn fits_the_index(estimate: f64) -> Result<(), Error> {
     if estimate > u32::MAX as f64 / 2.0 {
         return Err(Error::field(
             "body",
             format!("about {estimate:.3e} particles, more than the 2^31 the engine can index; make the bodies smaller"),
         ));
     }
+    Ok(())
+}
+
+/// Refuse `estimate` particles when this machine cannot hold them: checked when a scene is
+/// built, not when it is read, so that a scene too large for this machine still writes its
+/// native LAMMPS deck.
+fn fits_in_memory(estimate: f64) -> Result<(), Error> {
     let need = memory_estimate(estimate);
     let have = available_memory();
     if need > have {

@@ -3,9 +3,10 @@
 ranks from a native deck, beside hvi-dem on the same scene, and a plan for 10^8.
 
 Generates the impact scene (κ = 100, r_cut = 1.5, rule lammps, impact speed 20, dt = 0.001,
-T = 1e-4; the bench's geometry scaled at fixed t/D) at --particles, runs it until the
-projectile's leading site has crossed the whole gap to the plate's top layer (the surfaces
-touch, centre distance r_eq, two thirds of the way), then:
+T = 1e-4; the bench's geometry scaled at fixed t/D) at --particles, to run from the
+projectile's approach through the moment the surfaces touch (the leading site within r_eq,
+the contact cutoff, of the plate's top layer, found from the gap) and --contact-time τ past
+it (0.2 τ: at 10^5 particles the first bonds break 0.16 τ after touching), then:
 
 - writes the native deck (`hvi-dem deck --native`: in.lammps alone, LAMMPS builds the
   bodies) and runs `mpirun -np 2 lmp -in in.lammps`, each rank wrapped by this script's
@@ -22,7 +23,7 @@ touch, centre distance r_eq, two thirds of the way), then:
 - writes target/scale/results.md: the table, and a plan for 10^8 particles on a cluster
   computed from the measured per-rank cost, labelled as a plan.
 
-    python3 verification/scale/scale.py            # 2.1e6 particles (~10 min on 2 cores)
+    python3 verification/scale/scale.py            # 2.1e6 particles (~5 min on 2 cores)
     python3 verification/scale/scale.py --quick    # 1e5 particles (~1 min)
 
 LAMMPS + mpirun: $HVI_DEM_LMP with mpirun beside it, else /work/lammps-venv/bin, else
@@ -97,19 +98,19 @@ def gap(plate_layers, sphere, z):
     return (z + low * R_EQ) - (plate_layers - 1) / 2 * R_EQ
 
 
-def scene_text(target):
-    """The scene and its step count: the leading site crosses the whole gap (to the plate
-    top layer's height) in steps = ceil(gap / (v dt)); the surfaces touch (centre distance
-    r_eq) after (gap − r_eq) / (v dt) steps, so the last third of the run is in contact."""
+def scene_text(target, contact_time):
+    """The scene and its step count: the surfaces touch (the leading site comes within
+    r_eq, the contact cutoff, of the plate's top layer) after (gap − r_eq) / (v dt) steps;
+    the run goes on for `contact_time` τ of contact after that."""
     plate, layers, sphere, z = geometry(target)
     g = gap(layers, sphere, z)
-    steps = math.ceil(g / (SPEED * DT))
     touch = (g - R_EQ) / (SPEED * DT)
+    steps = math.ceil(touch + contact_time / DT)
     thermo = max(1, steps // 21)
     tag = f"{target / 1e6:g}M" if target >= 1e6 else f"{round(target / 1000)}k"
     text = SCENE.format(n=target, tag=tag, dt=DT, steps=steps, thermo=thermo, plate=float(plate),
                         layers=layers, sphere=float(sphere), z=z, speed=SPEED)
-    return tag, text, {"gap": g, "steps": steps, "touch_step": touch, "thermo": thermo,
+    return tag, text, {"gap": g, "steps": steps, "contact_time": contact_time, "touch_step": touch, "thermo": thermo,
                        "plate": plate, "layers": layers, "sphere": sphere}
 
 
@@ -173,10 +174,19 @@ def busy_processes(own=()):
     return ", ".join(busy[:6]) or "none above 5 % of a core"
 
 
+def cpu_busy_seconds():
+    """CPU seconds the whole machine has spent busy (user, nice, system, irq, softirq,
+    steal of /proc/stat's `cpu` line)."""
+    f = Path("/proc/stat").read_text().split("\n", 1)[0].split()[1:]
+    return sum(int(f[i]) for i in (0, 1, 2, 5, 6, 7)) / os.sysconf("SC_CLK_TCK")
+
+
 def run_child(cmd, cwd, env=None, log=None):
-    """Run cmd; return (wall seconds, peak RSS bytes of that child alone, output). The
-    output is echoed to `log` as it comes, so a long run shows progress."""
-    t0 = time.perf_counter()
+    """Run cmd; return (wall seconds, peak RSS bytes of that child alone, output, the
+    cores other processes kept busy meanwhile on average: the machine's busy CPU time
+    less the child's own, with its descendants, over the wall time). The output is echoed
+    to `log` as it comes, so a long run shows progress."""
+    busy0, t0 = cpu_busy_seconds(), time.perf_counter()
     p = subprocess.Popen(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     lines = []
     for line in p.stdout:
@@ -185,11 +195,12 @@ def run_child(cmd, cwd, env=None, log=None):
             log.write(line)
             log.flush()
     _, status, usage = os.wait4(p.pid, 0)
-    wall = time.perf_counter() - t0
+    wall, busy = time.perf_counter() - t0, cpu_busy_seconds() - busy0
+    others = max(0.0, busy - usage.ru_utime - usage.ru_stime) / wall
     out = "".join(lines)
     if os.waitstatus_to_exitcode(status) != 0:
         sys.exit(f"scale: {' '.join(map(str, cmd))} failed ({os.waitstatus_to_exitcode(status)}):\n{out[-3000:]}")
-    return wall, usage.ru_maxrss * 1024, out
+    return wall, usage.ru_maxrss * 1024, out, others
 
 
 def add_contact_columns(deck_dir, plate_type, proj_type):
@@ -277,22 +288,22 @@ def run_lammps(kind, d, lmp, mpirun, env, ranks, hvi):
     cmd = [mpirun, "-np", str(ranks), sys.executable, str(Path(__file__).resolve()), "--rank-rss", str(rss_dir), "--",
            lmp, "-in", "in.lammps", "-log", "log.lammps"]
     with open(deck / "screen.txt", "w") as screen:
-        wall, _, out = run_child(cmd, deck, env, screen)
+        wall, _, _, others = run_child(cmd, deck, env, screen)
     after = machine()
     st = lammps_stats((deck / "log.lammps").read_text(), ranks)
     st["rank_rss"] = sorted(json.loads(f.read_text())["max_rss_bytes"] for f in rss_dir.iterdir())
     if len(st["rank_rss"]) != ranks:
         sys.exit(f"scale: {len(st['rank_rss'])} rank reports in {rss_dir}, expected {ranks}")
-    st |= {"kind": kind, "wall": wall, "deck_seconds": deck_seconds, "sizes": sizes, "before": before, "after": after}
+    st |= {"kind": kind, "wall": wall, "others": others, "deck_seconds": deck_seconds, "sizes": sizes, "before": before, "after": after}
     return st
 
 
 def run_hvi(d, hvi):
     """`hvi-dem run` on the scene: loop seconds, the rest of the process, peak RSS."""
     before = machine() | {"busy": busy_processes()}
-    wall, rss, _ = run_child([hvi, "run", "scene.toml", "--out", "run", "--force"], d)
+    wall, rss, _, others = run_child([hvi, "run", "scene.toml", "--out", "run", "--force"], d)
     s = json.loads((d / "run/summary.json").read_text())
-    return {"wall": wall, "rss": rss, "summary": s, "before": before, "after": machine()}
+    return {"wall": wall, "rss": rss, "others": others, "summary": s, "before": before, "after": machine()}
 
 
 def contact(st):
@@ -323,6 +334,8 @@ def main():
                     help="which LAMMPS deck runs: the native one (LAMMPS builds the bodies), the data-file one, or both")
     ap.add_argument("--bin", default=str(ROOT / "target/release/hvi-dem"), help="hvi-dem binary")
     ap.add_argument("--work", default=str(ROOT / "target/scale"), help="scratch folder (results.md goes here)")
+    ap.add_argument("--contact-time", type=float, default=0.2,
+                    help="τ of contact after the surfaces touch (0.2: the first bonds break, at ~0.16)")
     ap.add_argument("--target-particles", type=float, default=1e8, help="the plan's size")
     a = ap.parse_args()
     if a.quick:
@@ -337,7 +350,7 @@ def main():
     version = re.search(r"Large-scale Atomic/Molecular Massively Parallel Simulator - (.+?)\n", version)
     version = version.group(1).strip() if version else "unknown version"
     work = Path(a.work)
-    tag, text, geo = scene_text(a.particles)
+    tag, text, geo = scene_text(a.particles, a.contact_time)
     d = work / tag
     d.mkdir(parents=True, exist_ok=True)
     (d / "scene.toml").write_text(text)
@@ -390,8 +403,9 @@ def main():
         f"sphere {geo['sphere']} spacings across ({counts.get(2, 0):,} particles), t/D = {geo['layers']}/{geo['sphere']}; "
         f"κ = 100, r_cut = 1.5, rule lammps, v = {SPEED:g}, dt = {DT:g}, T = 1e-4. "
         f"Gap between the projectile's lowest site and the plate's top layer {geo['gap']:.4f} σ: "
-        f"{geo['steps']} steps = ceil(gap / (v dt)), the surfaces touch (centre distance r_eq = {R_EQ:.4f} σ) "
-        f"at step {geo['touch_step']:.1f}.")
+        f"the surfaces touch (centre distance r_eq = {R_EQ:.4f} σ, the contact cutoff) at step "
+        f"(gap − r_eq) / (v dt) = {geo['touch_step']:.1f}; the run goes {geo['contact_time']:g} τ past it, "
+        f"{geo['steps']} steps.")
     say()
     say("| | " + " | ".join(f"LAMMPS, {k} deck, {a.ranks} ranks" for k in kinds) + " | hvi-dem, 1 thread |")
     say("|---|" + "---|" * (len(kinds) + 1))
@@ -415,6 +429,7 @@ def main():
         [f"step {st['contact']['first_row']['Step']:.0f} ({st['contact']['first_row']['v_zlead'] - st['contact']['first_row']['v_ztop']:.4f} σ)" for st in ls], "—")
     row("E_vdwl at step 0 → last step", [f"{st['contact']['e0']:.4g} → {st['contact']['e_end']:.4g}" for st in ls],
         f"{s['initial']['contact']:.4g} → {s['last']['contact']:.4g}")
+    row("other processes during the run (cores busy, average)", [f"{st['others']:.2f}" for st in ls], f"{hv['others']:.2f}")
     row("load average 1 min before / after", [f"{st['before']['load'][0]:.2f} / {st['after']['load'][0]:.2f}" for st in ls],
         f"{hv['before']['load'][0]:.2f} / {hv['after']['load'][0]:.2f}")
     say()
@@ -462,7 +477,7 @@ def plan(say, st, hv, n, ranks, big, data_bpp, geo):
         "a lower bound on time); the per-rank cost holds at 1–4·10^5 particles per rank as at the measured "
         f"{per_rank:,.0f} (a smaller rank has relatively more ghost atoms, so more memory and time per particle); "
         "memory per rank scales with the particles it owns. The scene is the same one scaled: the gap, so the steps "
-        f"to first contact, does not grow ({geo['steps']} steps); a full impact (the bench's 1500 steps at 10^5 "
+        f"through first contact, does not grow ({geo['steps']} steps); a full impact (the bench's 1500 steps at 10^5 "
         f"particles, steps ∝ D) is {full:,} steps at {big:.0e}.")
     say()
     say("| particles per rank | ranks | memory per rank | total memory | first contact, loop | setup | full impact, loop |")

@@ -279,6 +279,7 @@ def run_lammps(kind, d, lmp, mpirun, env, ranks, hvi):
                  + ("\n(this hvi-dem has no native deck; use --deck data)" if kind == "native" else ""))
     deck_seconds = time.perf_counter() - t0
     sizes = {f.name: f.stat().st_size for f in deck.iterdir() if f.is_file()}
+    ghost = re.search(r"^comm_modify cutoff ([0-9.eE+-]+)", (deck / "in.lammps").read_text(), re.M)
     add_contact_columns(deck, 1, 2)
     rss_dir = deck / "rank-rss"
     rss_dir.mkdir(exist_ok=True)
@@ -294,7 +295,7 @@ def run_lammps(kind, d, lmp, mpirun, env, ranks, hvi):
     st["rank_rss"] = sorted(json.loads(f.read_text())["max_rss_bytes"] for f in rss_dir.iterdir())
     if len(st["rank_rss"]) != ranks:
         sys.exit(f"scale: {len(st['rank_rss'])} rank reports in {rss_dir}, expected {ranks}")
-    st |= {"kind": kind, "wall": wall, "others": others, "deck_seconds": deck_seconds, "sizes": sizes, "before": before, "after": after}
+    st |= {"kind": kind, "wall": wall, "others": others, "ghost_cutoff": float(ghost.group(1)) if ghost else None, "deck_seconds": deck_seconds, "sizes": sizes, "before": before, "after": after}
     return st
 
 
@@ -480,14 +481,24 @@ def plan(say, st, hv, n, ranks, big, data_bpp, geo):
         f"through first contact, does not grow ({geo['steps']} steps); a full impact (the bench's 1500 steps at 10^5 "
         f"particles, steps ∝ D) is {full:,} steps at {big:.0e}.")
     say()
-    say("| particles per rank | ranks | memory per rank | total memory | first contact, loop | setup | full impact, loop |")
-    say("|---|---|---|---|---|---|---|")
+    c = st["ghost_cutoff"] / R_EQ  # ghost shell, in lattice spacings
+    say(f"Ghost atoms: a cubic sub-domain of p particles is L = p^(1/3) spacings across and also holds the "
+        f"ghosts within the deck's `comm_modify cutoff` {st['ghost_cutoff']:g} σ = {c:.2f} spacings of it, "
+        f"((L + 2·{c:.2f})³ − L³) of them. The measured run split the scene in two slabs, so its ghosts were few; "
+        "the memory column counts owned particles only, the next counts each ghost at the cost of an owned one "
+        "(an upper bound: a ghost carries no neighbour list).")
+    say()
+    say("| particles per rank | ranks | ghosts / owned | memory per rank | with ghosts (bound) | total memory | "
+        "first contact, loop | setup | full impact, loop |")
+    say("|---|---|---|---|---|---|---|---|---|")
     for ppr in (1e5, 2e5, 4e5):
         r = math.ceil(big / ppr)
+        side = ppr ** (1 / 3)
+        g = ((side + 2 * c) ** 3 - side ** 3) / side ** 3
         t_contact = cost * ppr * geo["steps"]
         t_full = cost * ppr * full
-        say(f"| {ppr:.0e} | {r:,} | {fmt_b(rss_pp * ppr)} | {fmt_b(rss_pp * big)} | {t_contact:.1f} s | "
-            f"{setup_pp * ppr:.1f} s | {t_full / 60:.1f} min |")
+        say(f"| {ppr:.0e} | {r:,} | {g:.2f} | {fmt_b(rss_pp * ppr)} | {fmt_b(rss_pp * ppr * (1 + g))} | "
+            f"{fmt_b(rss_pp * big)} | {t_contact:.1f} s | {setup_pp * ppr:.1f} s | {t_full / 60:.1f} min |")
     say()
     say(f"The deck: the native in.lammps is a few kB at any size; the data-file deck measured here is "
         f"{data_bpp:.0f} B per particle, so {fmt_b(data_bpp * big)} at {big:.0e} particles, written by one "

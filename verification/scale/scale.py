@@ -181,11 +181,27 @@ def cpu_busy_seconds():
     return sum(int(f[i]) for i in (0, 1, 2, 5, 6, 7)) / os.sysconf("SC_CLK_TCK")
 
 
-def run_child(cmd, cwd, env=None, log=None):
+def wait_quiet(minutes, below=0.25):
+    """Wait (at most `minutes`) until the other processes keep fewer than `below` cores
+    busy over 3 s; return the seconds waited and the cores they kept busy last."""
+    t0 = time.perf_counter()
+    while True:
+        b0 = cpu_busy_seconds()
+        time.sleep(3.0)
+        busy = (cpu_busy_seconds() - b0) / 3.0
+        if busy < below or time.perf_counter() - t0 > 60 * minutes:
+            return time.perf_counter() - t0, busy
+
+
+def run_child(cmd, cwd, env=None, log=None, quiet_minutes=0.0):
     """Run cmd; return (wall seconds, peak RSS bytes of that child alone, output, the
     cores other processes kept busy meanwhile on average: the machine's busy CPU time
     less the child's own, with its descendants, over the wall time). The output is echoed
-    to `log` as it comes, so a long run shows progress."""
+    to `log` as it comes, so a long run shows progress. With `quiet_minutes`, first waits
+    up to that long for the machine to be quiet."""
+    if quiet_minutes:
+        waited, busy = wait_quiet(quiet_minutes)
+        print(f"scale: waited {waited:.0f} s for a quiet machine (others on {busy:.2f} cores)")
     busy0, t0 = cpu_busy_seconds(), time.perf_counter()
     p = subprocess.Popen(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     lines = []
@@ -231,6 +247,8 @@ def lammps_stats(log, ranks):
         sys.exit(f"scale: no 'Loop time ... on {ranks} procs' line in the LAMMPS log")
     mem = re.findall(r"Per MPI rank memory allocation \(min/avg/max\) = ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) Mbytes", log)
     cpu = re.findall(r"^\s*(\S+(?: \S+)?) CPU = ([0-9.]+) seconds", log, re.M)
+    added = sum(int(x) for x in re.findall(r"^Added (\d+) bonds, new total", log, re.M))  # create_bonds
+    read = sum(int(x) for x in re.findall(r"^\s+(\d+) bonds$", log, re.M))  # read_data
     lines = log.splitlines()
     head = max(i for i, l in enumerate(lines) if l.split()[:1] == ["Step"])
     cols = lines[head].split()
@@ -240,7 +258,8 @@ def lammps_stats(log, ranks):
             break
         rows.append(dict(zip(cols, map(float, l.split()))))
     return {"loop": float(loop.group(1)), "steps": int(loop.group(2)), "atoms": int(loop.group(3)),
-            "mem_mb": [float(x) for x in mem[-1]] if mem else None, "cpu": cpu, "thermo": rows}
+            "mem_mb": [float(x) for x in mem[-1]] if mem else None, "cpu": cpu, "thermo": rows,
+            "bonds_made": f"{added} created by create_bonds" if added else f"{read} read by read_data"}
 
 
 def data_extent(path):
@@ -268,7 +287,7 @@ def data_extent(path):
     return count, zlow - ztop
 
 
-def run_lammps(kind, d, lmp, mpirun, env, ranks, hvi):
+def run_lammps(kind, d, lmp, mpirun, env, ranks, hvi, quiet):
     """Write the `kind` deck ("native" or "data"), run it on `ranks` MPI ranks."""
     deck = d / f"deck-{kind}"
     flags = ["--native"] if kind == "native" else []
@@ -289,7 +308,7 @@ def run_lammps(kind, d, lmp, mpirun, env, ranks, hvi):
     cmd = [mpirun, "-np", str(ranks), sys.executable, str(Path(__file__).resolve()), "--rank-rss", str(rss_dir), "--",
            lmp, "-in", "in.lammps", "-log", "log.lammps"]
     with open(deck / "screen.txt", "w") as screen:
-        wall, _, _, others = run_child(cmd, deck, env, screen)
+        wall, _, _, others = run_child(cmd, deck, env, screen, quiet)
     after = machine()
     st = lammps_stats((deck / "log.lammps").read_text(), ranks)
     st["rank_rss"] = sorted(json.loads(f.read_text())["max_rss_bytes"] for f in rss_dir.iterdir())
@@ -299,10 +318,10 @@ def run_lammps(kind, d, lmp, mpirun, env, ranks, hvi):
     return st
 
 
-def run_hvi(d, hvi):
+def run_hvi(d, hvi, quiet):
     """`hvi-dem run` on the scene: loop seconds, the rest of the process, peak RSS."""
     before = machine() | {"busy": busy_processes()}
-    wall, rss, _, others = run_child([hvi, "run", "scene.toml", "--out", "run", "--force"], d)
+    wall, rss, _, others = run_child([hvi, "run", "scene.toml", "--out", "run", "--force"], d, quiet_minutes=quiet)
     s = json.loads((d / "run/summary.json").read_text())
     return {"wall": wall, "rss": rss, "others": others, "summary": s, "before": before, "after": machine()}
 
@@ -337,6 +356,8 @@ def main():
     ap.add_argument("--work", default=str(ROOT / "target/scale"), help="scratch folder (results.md goes here)")
     ap.add_argument("--contact-time", type=float, default=0.2,
                     help="τ of contact after the surfaces touch (0.2: the first bonds break, at ~0.16)")
+    ap.add_argument("--quiet-wait", type=float, default=0.0, metavar="MINUTES",
+                    help="before each run wait up to this long for other processes to use < 0.25 cores")
     ap.add_argument("--target-particles", type=float, default=1e8, help="the plan's size")
     a = ap.parse_args()
     if a.quick:
@@ -363,7 +384,7 @@ def main():
     lm = {}
     for kind in kinds:
         print(f"scale: LAMMPS, {kind} deck, {a.ranks} ranks …")
-        lm[kind] = run_lammps(kind, d, lmp, mpirun, lenv, a.ranks, a.bin)
+        lm[kind] = run_lammps(kind, d, lmp, mpirun, lenv, a.ranks, a.bin, a.quiet_wait)
     if "data" in lm:
         data_deck = lm["data"]
     else:
@@ -375,7 +396,7 @@ def main():
     if abs(data_gap - geo["gap"]) > 1e-9:
         sys.exit(f"scale: the data file's gap {data_gap} differs from the geometry's {geo['gap']}")
     print("scale: hvi-dem run …")
-    hv = run_hvi(d, a.bin)
+    hv = run_hvi(d, a.bin, a.quiet_wait)
     s = hv["summary"]
     n = s["particles"]
     for kind, st in lm.items():
@@ -392,7 +413,8 @@ def main():
     say()
     say(f"Measured {start['time']} by `python3 verification/scale/scale.py"
         + (" --quick" if a.quick else f" --particles {a.particles}" if a.particles != 2_100_000 else "")
-        + (f" --deck {a.deck}" if a.deck != "native" else "") + "`.")
+        + (f" --deck {a.deck}" if a.deck != "native" else "")
+        + (f" --quiet-wait {a.quiet_wait:g}" if a.quiet_wait else "") + "`.")
     say(f"Machine: {os.cpu_count()} cores (shared), {fmt_b(start['mem_total'])} RAM; load average at the start "
         f"{start['load'][0]:.2f} / {start['load'][1]:.2f} / {start['load'][2]:.2f} (1 / 5 / 15 min); "
         f"other processes busy at the start: {start['busy']}.")
@@ -424,7 +446,7 @@ def main():
         [" / ".join(f"{x:.0f}" for x in st["mem_mb"]) + " MB" for st in ls], "—")
     row("peak RSS per rank (ru_maxrss)", [" / ".join(fmt_b(x) for x in st["rank_rss"]) for st in ls], fmt_b(hv["rss"]))
     row("peak RSS per particle (all ranks)", [f"{sum(st['rank_rss']) / n:.0f} B" for st in ls], f"{hv['rss'] / n:.0f} B")
-    row("bonds at the start", [f"{st['contact']['bonds0']:.0f}" for st in ls], f"{s['bonds_initial']}")
+    row("bonds at the start", [f"{st['contact']['bonds0']:.0f} ({st['bonds_made']})" for st in ls], f"{s['bonds_initial']}")
     row("bonds broken", [f"{st['contact']['broken']:.0f}" for st in ls], f"{s['bonds_broken']}")
     row("first thermo row in contact (z_lead − z_top < r_eq)",
         [f"step {st['contact']['first_row']['Step']:.0f} ({st['contact']['first_row']['v_zlead'] - st['contact']['first_row']['v_ztop']:.4f} σ)" for st in ls], "—")
@@ -434,6 +456,13 @@ def main():
     row("load average 1 min before / after", [f"{st['before']['load'][0]:.2f} / {st['after']['load'][0]:.2f}" for st in ls],
         f"{hv['before']['load'][0]:.2f} / {hv['after']['load'][0]:.2f}")
     say()
+    if "native" in lm:
+        say("The native deck draws the thermal velocities with LAMMPS's own `velocity create` and numbers the atoms "
+            "in create_atoms order, so it runs another member of the same ensemble: its energies and breaks differ "
+            "slightly from hvi-dem's" + (
+                f"; the data-file deck starts from hvi-dem's own initial state and broke {lm['data']['contact']['broken']:.0f} "
+                f"bonds to hvi-dem's {s['bonds_broken']}." if "data" in lm else "."))
+        say()
     say(f"Data-file deck of this scene (`hvi-dem deck`, measured): data.lammps {data_deck['sizes']['data.lammps']:,} B = "
         f"{data_deck['sizes']['data.lammps'] / n:.0f} B per particle, written in {data_deck['deck_seconds']:.1f} s"
         + (f"; the native in.lammps is {lm['native']['sizes']['in.lammps']:,} B whatever the size." if "native" in lm else "."))

@@ -287,17 +287,17 @@ def data_extent(path):
     return count, zlow - ztop
 
 
+def write_deck(d, name, flags, hvi):
+    """`hvi-dem deck scene.toml FLAGS --out NAME` in d: seconds, peak RSS, file sizes."""
+    seconds, rss, _, _ = run_child([hvi, "deck", "scene.toml", *flags, "--out", name], d)
+    return seconds, rss, {f.name: f.stat().st_size for f in (d / name).iterdir() if f.is_file()}
+
+
 def run_lammps(kind, d, lmp, mpirun, env, ranks, hvi, quiet):
     """Write the `kind` deck ("native" or "data"), run it on `ranks` MPI ranks."""
     deck = d / f"deck-{kind}"
     flags = ["--native"] if kind == "native" else []
-    t0 = time.perf_counter()
-    r = subprocess.run([hvi, "deck", "scene.toml", *flags, "--out", deck.name], cwd=d, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"scale: hvi-dem deck {' '.join(flags)} failed: {r.stderr.strip()}"
-                 + ("\n(this hvi-dem has no native deck; use --deck data)" if kind == "native" else ""))
-    deck_seconds = time.perf_counter() - t0
-    sizes = {f.name: f.stat().st_size for f in deck.iterdir() if f.is_file()}
+    deck_seconds, deck_rss, sizes = write_deck(d, deck.name, flags, hvi)
     ghost = re.search(r"^comm_modify cutoff ([0-9.eE+-]+)", (deck / "in.lammps").read_text(), re.M)
     add_contact_columns(deck, 1, 2)
     rss_dir = deck / "rank-rss"
@@ -314,7 +314,7 @@ def run_lammps(kind, d, lmp, mpirun, env, ranks, hvi, quiet):
     st["rank_rss"] = sorted(json.loads(f.read_text())["max_rss_bytes"] for f in rss_dir.iterdir())
     if len(st["rank_rss"]) != ranks:
         sys.exit(f"scale: {len(st['rank_rss'])} rank reports in {rss_dir}, expected {ranks}")
-    st |= {"kind": kind, "wall": wall, "others": others, "ghost_cutoff": float(ghost.group(1)) if ghost else None, "deck_seconds": deck_seconds, "sizes": sizes, "before": before, "after": after}
+    st |= {"kind": kind, "wall": wall, "others": others, "deck_rss": deck_rss, "ghost_cutoff": float(ghost.group(1)) if ghost else None, "deck_seconds": deck_seconds, "sizes": sizes, "before": before, "after": after}
     return st
 
 
@@ -359,7 +359,11 @@ def main():
     ap.add_argument("--quiet-wait", type=float, default=0.0, metavar="MINUTES",
                     help="before each run wait up to this long for other processes to use < 0.25 cores")
     ap.add_argument("--target-particles", type=float, default=1e8, help="the plan's size")
+    ap.add_argument("--report", metavar="MEASURED_JSON",
+                    help="only rewrite --work/results.md from a run's measured.json (e.g. target/scale/2.1M/measured.json)")
     a = ap.parse_args()
+    if a.report:
+        return write_report(json.loads(Path(a.report).read_text()), Path(a.work))
     if a.quick:
         a.particles = 100_000
     build_seconds = None
@@ -388,10 +392,8 @@ def main():
     if "data" in lm:
         data_deck = lm["data"]
     else:
-        t0 = time.perf_counter()
-        subprocess.run([a.bin, "deck", "scene.toml", "--out", "deck-data"], cwd=d, check=True, stdout=subprocess.DEVNULL)
-        data_deck = {"deck_seconds": time.perf_counter() - t0,
-                     "sizes": {f.name: f.stat().st_size for f in (d / "deck-data").iterdir() if f.is_file()}}
+        secs, rss, sizes = write_deck(d, "deck-data", [], a.bin)
+        data_deck = {"deck_seconds": secs, "deck_rss": rss, "sizes": sizes}
     counts, data_gap = data_extent(d / "deck-data/data.lammps")
     if abs(data_gap - geo["gap"]) > 1e-9:
         sys.exit(f"scale: the data file's gap {data_gap} differs from the geometry's {geo['gap']}")
@@ -406,15 +408,29 @@ def main():
         if not st["contact"]["ok"]:
             sys.exit(f"scale: no first contact in the LAMMPS run ({kind}): {st['contact']}")
 
+    command = ("python3 verification/scale/scale.py"
+               + (" --quick" if a.quick else f" --particles {a.particles}" if a.particles != 2_100_000 else "")
+               + (f" --deck {a.deck}" if a.deck != "native" else "")
+               + (f" --quiet-wait {a.quiet_wait:g}" if a.quiet_wait else ""))
+    m = {"command": command, "start": start, "version": version, "build_seconds": build_seconds, "ranks": a.ranks,
+         "kinds": kinds, "lammps": lm, "hvi": hv, "geometry": geo, "data_deck": data_deck, "target": a.target_particles,
+         "counts": {"plate": counts.get(1, 0), "projectile": counts.get(2, 0)}}
+    (d / "measured.json").write_text(json.dumps(m, indent=1))
+    write_report(m, work)
+
+
+def write_report(m, work):
+    """results.md of the measurements `m` (as saved in measured.json)."""
+    start, version, build_seconds, kinds, lm, hv, geo, data_deck, counts = (
+        m[k] for k in ["start", "version", "build_seconds", "kinds", "lammps", "hvi", "geometry", "data_deck", "counts"])
+    ranks, s = m["ranks"], hv["summary"]
+    n = s["particles"]
     report = []
     say = lambda line="": (print(line), report.append(line))
     ref = lm[kinds[0]]
-    say(f"# Scale: {n:,} particles through first contact, LAMMPS on {a.ranks} MPI ranks and hvi-dem")
+    say(f"# Scale: {n:,} particles through first contact, LAMMPS on {ranks} MPI ranks and hvi-dem")
     say()
-    say(f"Measured {start['time']} by `python3 verification/scale/scale.py"
-        + (" --quick" if a.quick else f" --particles {a.particles}" if a.particles != 2_100_000 else "")
-        + (f" --deck {a.deck}" if a.deck != "native" else "")
-        + (f" --quiet-wait {a.quiet_wait:g}" if a.quiet_wait else "") + "`.")
+    say(f"Measured {start['time']} by `{m['command']}`.")
     say(f"Machine: {os.cpu_count()} cores (shared), {fmt_b(start['mem_total'])} RAM; load average at the start "
         f"{start['load'][0]:.2f} / {start['load'][1]:.2f} / {start['load'][2]:.2f} (1 / 5 / 15 min); "
         f"other processes busy at the start: {start['busy']}.")
@@ -422,15 +438,15 @@ def main():
         + (f" (`cargo build --release` before the runs: {build_seconds:.1f} s, a no-op when up to date; not counted below)."
            if build_seconds is not None else "."))
     say()
-    say(f"Scene: plate disc {geo['plate']} spacings across, {geo['layers']} layers ({counts.get(1, 0):,} particles); "
-        f"sphere {geo['sphere']} spacings across ({counts.get(2, 0):,} particles), t/D = {geo['layers']}/{geo['sphere']}; "
+    say(f"Scene: plate disc {geo['plate']} spacings across, {geo['layers']} layers ({counts['plate']:,} particles); "
+        f"sphere {geo['sphere']} spacings across ({counts['projectile']:,} particles), t/D = {geo['layers']}/{geo['sphere']}; "
         f"κ = 100, r_cut = 1.5, rule lammps, v = {SPEED:g}, dt = {DT:g}, T = 1e-4. "
         f"Gap between the projectile's lowest site and the plate's top layer {geo['gap']:.4f} σ: "
         f"the surfaces touch (centre distance r_eq = {R_EQ:.4f} σ, the contact cutoff) at step "
         f"(gap − r_eq) / (v dt) = {geo['touch_step']:.1f}; the run goes {geo['contact_time']:g} τ past it, "
         f"{geo['steps']} steps.")
     say()
-    say("| | " + " | ".join(f"LAMMPS, {k} deck, {a.ranks} ranks" for k in kinds) + " | hvi-dem, 1 thread |")
+    say("| | " + " | ".join(f"LAMMPS, {k} deck, {ranks} ranks" for k in kinds) + " | hvi-dem, 1 thread |")
     say("|---|" + "---|" * (len(kinds) + 1))
     row = lambda name, cells, h: say(f"| {name} | " + " | ".join(cells) + f" | {h} |")
     ls = [lm[k] for k in kinds]
@@ -464,13 +480,13 @@ def main():
                 f"bonds to hvi-dem's {s['bonds_broken']}." if "data" in lm else "."))
         say()
     say(f"Data-file deck of this scene (`hvi-dem deck`, measured): data.lammps {data_deck['sizes']['data.lammps']:,} B = "
-        f"{data_deck['sizes']['data.lammps'] / n:.0f} B per particle, written in {data_deck['deck_seconds']:.1f} s"
+        f"{data_deck['sizes']['data.lammps'] / n:.0f} B per particle, written in {data_deck['deck_seconds']:.1f} s "
+        f"(peak RSS {fmt_b(data_deck['deck_rss'])})"
         + (f"; the native in.lammps is {lm['native']['sizes']['in.lammps']:,} B whatever the size." if "native" in lm else "."))
     say()
-    plan(say, ref, hv, n, a.ranks, a.target_particles, data_deck["sizes"]["data.lammps"] / n, geo)
+    plan(say, ref, data_deck, n, ranks, m["target"], geo)
     work.mkdir(parents=True, exist_ok=True)
     (work / "results.md").write_text("\n".join(report) + "\n")
-    (d / "measured.json").write_text(json.dumps({"lammps": lm, "hvi": hv, "geometry": geo}, indent=1, default=str))
     print(f"\nwritten {work / 'results.md'}")
 
 
@@ -478,11 +494,12 @@ def fmt_bytes_all(sizes):
     return ", ".join(f"{k} {v:,} B" for k, v in sorted(sizes.items()) if k.endswith(".lammps") and not k.startswith("log"))
 
 
-def plan(say, st, hv, n, ranks, big, data_bpp, geo):
+def plan(say, st, data_deck, n, ranks, big, geo):
     """The 10^8 plan: ranks at 1–4·10^5 particles each, memory per rank from the measured
     peak RSS per particle per rank, wall time from the measured per-particle-step cost of a
     rank. Assumptions are stated, nothing here is measured at 10^8."""
     per_rank = n / ranks
+    data_bpp, writer_pp = data_deck["sizes"]["data.lammps"] / n, data_deck["deck_rss"] / n
     rss_pp = max(st["rank_rss"]) / per_rank  # bytes per particle held by one rank, peak
     alloc_pp = st["mem_mb"][2] * 1e6 / per_rank  # LAMMPS's own per-rank allocation, per particle
     cost = st["loop"] * ranks / (n * st["steps"])  # rank-seconds per particle-step
@@ -502,13 +519,15 @@ def plan(say, st, hv, n, ranks, big, data_bpp, geo):
         f"allocation reports {alloc_pp:.0f} B;")
     say(f"- setup (building the bodies, MPI start-up, first neighbour list): {setup_pp * 1e6:.2f} s per 10^6 particles of a rank.")
     say()
-    say("Assumptions: ranks are cores of nodes like this machine's; perfect weak scaling at fixed particles per "
-        "rank (the impact's domains are uneven — the plate's ranks idle until the projectile arrives — so this is "
-        "a lower bound on time); the per-rank cost holds at 1–4·10^5 particles per rank as at the measured "
-        f"{per_rank:,.0f} (a smaller rank has relatively more ghost atoms, so more memory and time per particle); "
-        "memory per rank scales with the particles it owns. The scene is the same one scaled: the gap, so the steps "
-        f"through first contact, does not grow ({geo['steps']} steps); a full impact (the bench's 1500 steps at 10^5 "
-        f"particles, steps ∝ D) is {full:,} steps at {big:.0e}.")
+    say("Assumptions: ranks are cores of nodes like this machine's; ideal weak scaling — each rank's cost per "
+        "particle-step stays the measured one, with no communication cost beyond the measured run's (so the times "
+        "are lower bounds); every rank holds its share of the particles, which needs load balancing (`comm_style "
+        "tiled` with `balance rcb`): a plain grid of sub-domains over the box leaves the ranks over the empty "
+        "space around the sphere and above the plate nearly empty; memory per rank scales with the particles it "
+        "owns, at the measured bytes per particle (a smaller rank holds relatively more ghost atoms, below). "
+        f"The scene is the same one scaled: the gap, so the steps through first contact, does not grow "
+        f"({geo['steps']} steps). A full impact is taken as the bench's 1500 steps at 10^5 particles grown with "
+        f"D ∝ N^(1/3) (the bench itself runs 1500 steps at every size): {full:,} steps at {big:.0e}.")
     say()
     c = st["ghost_cutoff"] / R_EQ  # ghost shell, in lattice spacings
     say(f"Ghost atoms: a cubic sub-domain of p particles is L = p^(1/3) spacings across and also holds the "
@@ -531,8 +550,8 @@ def plan(say, st, hv, n, ranks, big, data_bpp, geo):
     say()
     say(f"The deck: the native in.lammps is a few kB at any size; the data-file deck measured here is "
         f"{data_bpp:.0f} B per particle, so {fmt_b(data_bpp * big)} at {big:.0e} particles, written by one "
-        f"process (hvi-dem builds the whole system to write it: {hv['rss'] / n:.0f} B per particle of memory, "
-        f"{fmt_b(hv['rss'] / n * big)}) and read by `read_data` through rank 0. The native deck removes both: each "
+        f"process (`hvi-dem deck` holds the whole system and the text: peak RSS {writer_pp:.0f} B per particle "
+        f"measured here, {fmt_b(writer_pp * big)}) and read by `read_data` through rank 0. The native deck removes both: each "
         "rank creates only the atoms inside its own sub-domain.")
 
 

@@ -375,7 +375,7 @@ def main():
     version = subprocess.run([lmp, "-h"], env=lenv, capture_output=True, text=True).stdout
     version = re.search(r"Large-scale Atomic/Molecular Massively Parallel Simulator - (.+?)\n", version)
     version = version.group(1).strip() if version else "unknown version"
-    work = Path(a.work)
+    work = Path(a.work).resolve()
     tag, text, geo = scene_text(a.particles, a.contact_time)
     d = work / tag
     d.mkdir(parents=True, exist_ok=True)

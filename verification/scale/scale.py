@@ -23,12 +23,12 @@ it (0.2 τ: at 10^5 particles the first bonds break 0.16 τ after touching), the
 - writes target/scale/results.md: the table, and a plan for 10^8 particles on a cluster
   computed from the measured per-rank cost, labelled as a plan.
 
-    python3 verification/scale/scale.py            # 2.1e6 particles (~5 min on 2 cores)
-    python3 verification/scale/scale.py --quick    # 1e5 particles (~1 min)
+    python3 verification/scale/scale.py            # 2.1e6 particles, native deck (~2.5 min on 2 quiet cores)
+    python3 verification/scale/scale.py --quick    # 1e5 particles (under a minute)
 
-LAMMPS + mpirun: $HVI_DEM_LMP with mpirun beside it, else /work/lammps-venv/bin, else
-target/lammps-venv/bin (python3 -m venv target/lammps-venv && target/lammps-venv/bin/pip
-install lammps mpich); LD_LIBRARY_PATH is set to its lib folder.
+LAMMPS + mpirun: $HVI_DEM_LMP with mpirun beside it, else target/lammps-venv/bin
+(`cargo test --release` creates it; or python3 -m venv target/lammps-venv &&
+target/lammps-venv/bin/pip install lammps mpich); LD_LIBRARY_PATH is set to its lib folder.
 """
 
 import argparse
@@ -130,7 +130,7 @@ def rank_launcher(argv):
 
 def find_lammps():
     """lmp and mpirun from one venv, with the environment to run them."""
-    cands = [os.environ.get("HVI_DEM_LMP"), "/work/lammps-venv/bin/lmp", str(ROOT / "target/lammps-venv/bin/lmp")]
+    cands = [os.environ.get("HVI_DEM_LMP"), str(ROOT / "target/lammps-venv/bin/lmp")]
     lmp = next((c for c in cands if c and Path(c).exists()), None)
     if not lmp:
         sys.exit("scale: no LAMMPS found; set HVI_DEM_LMP or run: python3 -m venv target/lammps-venv && "

@@ -152,9 +152,9 @@ def machine():
     return {"load": os.getloadavg(), "mem_total": kb("MemTotal"), "mem_available": kb("MemAvailable")}
 
 
-def busy_processes(own=()):
+def busy_processes():
     """The other processes using ≥ 5 % of a core over one second (utime + stime from
-    /proc/PID/stat, sampled twice), busiest first; `own` pids are left out."""
+    /proc/PID/stat, sampled twice), busiest first; this script left out."""
     def sample():
         out = {}
         for p in Path("/proc").iterdir():
@@ -169,7 +169,7 @@ def busy_processes(own=()):
     time.sleep(1.0)
     b = sample()
     tick = os.sysconf("SC_CLK_TCK")
-    use = sorted(((b[k][1] - a[k][1]) / tick, b[k][0]) for k in b if k in a and k not in own and k != os.getpid())
+    use = sorted(((b[k][1] - a[k][1]) / tick, b[k][0]) for k in b if k in a and k != os.getpid())
     busy = [f"{c} {100 * u:.0f} %" for u, c in reversed(use) if u >= 0.05]
     return ", ".join(busy[:6]) or "none above 5 % of a core"
 

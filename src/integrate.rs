@@ -29,10 +29,11 @@
 //!
 //! Every vector operation is per component (x, y, z), and `rsq = dx·dx + dy·dy + dz·dz`
 //! summed left to right. The neighbour list's row order is hvi-dem's own (storage order:
-//! neighbour cells in Morton order, by id within a cell, see [`crate::neighbor`]), not
-//! LAMMPS's, so contact sums agree with LAMMPS to round-off, not in every bit; the bond
-//! order is LAMMPS's storage order with `newton_bond on` (by owner id), whatever slots the
-//! particles occupy.
+//! neighbour cells in Morton order, by id within a cell, see [`crate::neighbor`]), and so is
+//! the bond order (by the owner's slot, each owner's bonds in the order read); LAMMPS sums
+//! in its own orders (bonds by owner id, with atom sorting off in the deck), so the sums
+//! agree with LAMMPS to round-off, not in every bit. Which bonds break is decided in
+//! LAMMPS's order, so ties go as in `fix bond/break`.
 //!
 //! Energies are tallied on request only, in the same loops, and returned by the step that
 //! tallied them ([`Tally`]).
@@ -125,8 +126,14 @@ struct BreakScratch {
 }
 
 impl BreakScratch {
-    /// The rule's choice among the candidates, into `breaking_now`.
-    fn select(&mut self, breaking: Breaking, bonds: &[BondPair], n: usize) {
+    /// The rule's choice among the candidates, into `breaking_now`. `fix bond/break` walks
+    /// the bonds by owner id, each owner's in the order read; the bond list holds them by
+    /// owner slot, each owner's in the order read, so the candidates are put in LAMMPS's
+    /// order first and equally stretched bonds are decided as LAMMPS decides them.
+    fn select(&mut self, breaking: Breaking, bonds: &[BondPair], id: &[u32]) {
+        let n = id.len();
+        self.candidates
+            .sort_unstable_by_key(|&(k, _)| (id[bonds[k as usize].i as usize], k));
         breaking.rule.select(
             bonds,
             &self.candidates,
@@ -182,7 +189,9 @@ impl Engine {
 
     /// The engine's parts, before any neighbour list or force exists. Only the terms the
     /// scene needs are set up: no bonds, no bond term; no bond term, no breaking.
-    fn assemble(sys: System, setup: &Setup) -> Self {
+    fn assemble(mut sys: System, setup: &Setup) -> Self {
+        // The bonds of a state given in any slot order, grouped by owner (see System::bonds).
+        sys.sort_bonds();
         let contact = setup.material.contact();
         let bond =
             (!sys.bonds.is_empty() && setup.material.kappa > 0.0).then(|| setup.material.bond());
@@ -288,7 +297,7 @@ impl Engine {
             return (energy, 0);
         }
         let clock = Instant::now();
-        scratch.select(breaking, &s.bonds, s.pos.len());
+        scratch.select(breaking, &s.bonds, &s.id);
         let survivors = scratch.candidates.len() > scratch.breaking_now.len();
         let breaks = self.remove_broken(&bond);
         self.times.breaking += clock.elapsed().as_secs_f64();
@@ -365,15 +374,16 @@ impl Engine {
         }
         let mut breaks = 0;
         if !scratch.candidates.is_empty() {
-            scratch.select(breaking, &s.bonds, s.pos.len());
+            scratch.select(breaking, &s.bonds, &s.id);
             breaks = self.remove_broken(&bond);
         }
         self.times.breaking += clock.elapsed().as_secs_f64();
         breaks
     }
 
-    /// Remove the bonds in `breaking_now` (ascending indices), keeping the order of the
-    /// rest as LAMMPS's shift-down removal does, and book each one: its length `r_n` now,
+    /// Book the bonds in `breaking_now` (in LAMMPS's order, as the rule chose them) and
+    /// remove them, keeping the order of the rest as LAMMPS's shift-down removal does. Each
+    /// is booked with its length `r_n` now,
     /// its energy `φ_b(r_n)`, and its breaking defect `½ κ (r_n − r_eq) |r_n − r_{n−1}|`.
     ///
     /// The defect is the energy the break adds to the ledger total beyond the O(dt²) of
@@ -402,6 +412,7 @@ impl Engine {
                     * (length - before).abs(),
             });
         }
+        self.scratch.breaking_now.sort_unstable();
         let mut gone = self.scratch.breaking_now.iter().peekable();
         let mut k = 0u32;
         s.bonds.retain(|_| {
@@ -425,11 +436,11 @@ impl Engine {
 
     /// LAMMPS's `atom->sort()` and `neighbor->build()`: the list is built at `at` (one
     /// position per slot; the current positions when `None`) and every particle array
-    /// moves to the storage order the build chose (forces too, though stage 4 clears them
-    /// next). The storage order depends on the positions at the build and the ids only.
+    /// moves to the storage order the build chose; the forces are cleared instead, as they
+    /// are recomputed next. The storage order depends on the positions at the build and the ids only.
     fn rebuild(&mut self, at: Option<&[Vector3<f64>]>) {
         let order = self.nl.build(at.unwrap_or(&self.sys.pos), &self.sys.id);
-        self.sys.permute(order, &mut self.moving);
+        self.sys.permute_clearing_forces(order, &mut self.moving);
     }
 
     /// Stage 4: `F_i = 0` for every particle.

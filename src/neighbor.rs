@@ -7,9 +7,11 @@
 //! bonded pairs are ordinary pairs for the contact term.
 //!
 //! **Storage order.** A build also decides where each particle is stored, as LAMMPS's atom
-//! sort does before its neighbour build: the neighbour cells in Morton (Z) order, and the
-//! particles of one cell by id. Particles that interact then sit close together in
-//! memory, so the pair and bond loops stay in cache at any size. The order is a function of
+//! sort does before its neighbour build: by neighbour cell in row-major order (x fastest,
+//! then y, then z, LAMMPS's bin order), and the particles of one cell by id. Particles that
+//! interact then sit close together in memory, and every loop over them reads a few
+//! sequential streams (its own cell, the next row, the next plane), which the processor
+//! prefetches at any size. The order is a function of
 //! the positions at the build and the ids only, never of the order before, so a run resumed
 //! from those positions sorts its particles exactly as the uninterrupted run did.
 
@@ -30,12 +32,10 @@ pub struct NeighborList {
     /// The storage order of the last build: `order[s]` is the slot, before the build, of
     /// the particle now in slot `s`.
     order: Vec<u32>,
-    /// Each Morton-ranked cell's first slot.
+    /// Each cell's first slot.
     cell_start: Vec<u32>,
-    /// The Morton order of the last grid shape, kept while the shape does not change.
-    morton: Morton,
-    /// Scratch: each particle's cell rank.
-    rank_of: Vec<u32>,
+    /// Scratch: each particle's cell.
+    cell_of: Vec<u32>,
     /// Number of builds so far.
     pub builds: u64,
 }
@@ -101,8 +101,8 @@ impl NeighborList {
     /// rows from then on are in the new slots.
     ///
     /// Particles are binned into cubic cells at least `radius` wide (wider when they are
-    /// spread thin, so that cells never outnumber 2N); the cells are ranked in Morton order
-    /// and the particles counting-sorted by cell rank, then by id within a cell. Cell by
+    /// spread thin, so that cells never outnumber 2N) and counting-sorted by cell, then by id
+    /// within a cell. Cell by
     /// cell, each particle is paired with the particles after it in its own cell and those
     /// in the 13 forward neighbour cells, so each pair is found once. The result is a pure
     /// function of `x` and `id`.
@@ -117,33 +117,28 @@ impl NeighborList {
             return &self.order;
         }
         let grid = Grid::of(x, self.radius);
-        if self.morton.dims != grid.dims {
-            self.morton = Morton::of(grid.dims);
-        }
         self.sort(x, id, &grid);
         self.pair_cells(&grid);
         &self.order
     }
 
-    /// The storage order: a counting sort of the particles by the Morton rank of their
-    /// cell into `order` and `cell_start`, each cell's particles then sorted by id; and the
+    /// The storage order: a counting sort of the particles by cell into `order` and
+    /// `cell_start`, each cell's particles then sorted by id; and the
     /// positions at the build in that order, `at_build`.
     fn sort(&mut self, x: &[Vector3<f64>], id: &[u32], grid: &Grid) {
         let (n, ncell) = (x.len(), grid.cells());
-        let rank = &self.morton.rank;
-        self.rank_of.clear();
-        self.rank_of
-            .extend(x.iter().map(|p| rank[grid.cell_of(p) as usize]));
+        self.cell_of.clear();
+        self.cell_of.extend(x.iter().map(|p| grid.cell_of(p)));
         self.cell_start.clear();
         self.cell_start.resize(ncell + 1, 0);
-        for &r in &self.rank_of {
+        for &r in &self.cell_of {
             self.cell_start[r as usize + 1] += 1;
         }
         for r in 0..ncell {
             self.cell_start[r + 1] += self.cell_start[r];
         }
         self.order.resize(n, 0);
-        for (i, &r) in self.rank_of.iter().enumerate() {
+        for (i, &r) in self.cell_of.iter().enumerate() {
             // `cell_start[r]` serves as the fill pointer of cell r, then is restored below.
             let slot = self.cell_start[r as usize] as usize;
             self.cell_start[r as usize] += 1;
@@ -164,20 +159,20 @@ impl NeighborList {
             .extend(self.order.iter().map(|&i| x[i as usize]));
     }
 
-    /// The rows, cell by cell in Morton order: each particle with the later particles of
+    /// The rows, cell by cell in cell order: each particle with the later particles of
     /// its own cell, then those of the 13 forward cells in [`forward_cells`] order.
     fn pair_cells(&mut self, grid: &Grid) {
         let rsq_max = self.radius * self.radius;
         let offsets = forward_cells();
-        let (at, cell_start, morton) = (&self.at_build, &self.cell_start, &self.morton);
+        let (at, cell_start) = (&self.at_build, &self.cell_start);
         let (list, start) = (&mut self.list, &mut self.start);
         let d = grid.dims.map(|n| n as isize);
         // The cell's own particles, then those of its forward cells, with their slots: a
         // particle's candidates are the entries after its own, in one contiguous run.
         let mut near: Vec<(Vector3<f64>, u32)> = Vec::new();
         let slots = |a: usize, b: usize| (a..b).map(|j| (at[j], j as u32));
-        for (r, &c) in morton.cell.iter().enumerate() {
-            let (first, end) = (cell_start[r] as usize, cell_start[r + 1] as usize);
+        for c in 0..grid.cells() {
+            let (first, end) = (cell_start[c] as usize, cell_start[c + 1] as usize);
             if first == end {
                 continue;
             }
@@ -190,10 +185,10 @@ impl NeighborList {
                 if x < 0 || y < 0 || x >= d.x || y >= d.y || z >= d.z {
                     continue;
                 }
-                let rank = morton.rank[((z * d.y + y) * d.x + x) as usize] as usize;
+                let cell = ((z * d.y + y) * d.x + x) as usize;
                 near.extend(slots(
-                    cell_start[rank] as usize,
-                    cell_start[rank + 1] as usize,
+                    cell_start[cell] as usize,
+                    cell_start[cell + 1] as usize,
                 ));
             }
             for (q, xi) in at[first..end].iter().enumerate() {
@@ -234,50 +229,6 @@ pub fn pairs_within(pos: &[Vector3<f64>], radius: f64) -> Vec<[u32; 2]> {
         .collect();
     pairs.sort_unstable();
     pairs
-}
-
-/// The Morton (Z) order of the cells of a grid: `rank[c]` is the place of cell `c`
-/// (index `(z · ny + y) · nx + x`) in it and `cell[r]` the cell at place `r`.
-#[derive(Debug, Clone, Default)]
-struct Morton {
-    dims: Vector3<usize>,
-    rank: Vec<u32>,
-    cell: Vec<u32>,
-}
-
-impl Morton {
-    /// The order for `dims`: the smallest power-of-two cube holding the grid, split into
-    /// octants recursively, octants visited in Z order (x fastest, then y, then z); the
-    /// cells inside the grid are numbered as they are reached. O(cells).
-    fn of(dims: Vector3<usize>) -> Morton {
-        let cells = dims.x * dims.y * dims.z;
-        let mut m = Morton {
-            dims,
-            rank: vec![0; cells],
-            cell: Vec::with_capacity(cells),
-        };
-        let side = dims.max().next_power_of_two();
-        m.visit(Vector3::zeros(), side);
-        m
-    }
-
-    fn visit(&mut self, corner: Vector3<usize>, side: usize) {
-        let d = self.dims;
-        if corner.x >= d.x || corner.y >= d.y || corner.z >= d.z {
-            return;
-        }
-        if side == 1 {
-            let c = (corner.z * d.y + corner.y) * d.x + corner.x;
-            self.rank[c] = self.cell.len() as u32;
-            self.cell.push(c as u32);
-            return;
-        }
-        let h = side / 2;
-        for octant in 0..8 {
-            let step = Vector3::new(octant & 1, (octant >> 1) & 1, octant >> 2) * h;
-            self.visit(corner + step, h);
-        }
-    }
 }
 
 /// The cell grid of one build: origin, cell size and cells per axis.
@@ -422,17 +373,5 @@ mod tests {
         let mut seen = sorted.clone();
         seen.sort_unstable();
         assert_eq!(seen, ids);
-    }
-
-    #[test]
-    fn morton_order_visits_every_cell_once_in_z_order() {
-        let m = Morton::of(Vector3::new(5, 3, 2));
-        assert_eq!(m.cell.len(), 30);
-        for (r, &c) in m.cell.iter().enumerate() {
-            assert_eq!(m.rank[c as usize] as usize, r);
-        }
-        // The first 2 × 2 × 2 block comes first, x fastest.
-        let first: Vec<u32> = m.cell[..8].to_vec();
-        assert_eq!(first, vec![0, 1, 5, 6, 15, 16, 20, 21]);
     }
 }

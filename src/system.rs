@@ -34,8 +34,10 @@ pub struct System {
     pub body: Vec<u32>,
     /// Mass of every particle (m): the model is mono-disperse.
     pub mass: f64,
-    /// Intact bonds between slots, in LAMMPS storage order: by owner id, then in the order
-    /// read. Moving the particles between slots relabels the ends, never the order.
+    /// Intact bonds between slots, grouped by the owner's slot in slot order, each owner's
+    /// bonds in the order read. In id order this is LAMMPS's storage order (by owner id)
+    /// with `newton_bond on`; moving the particles between slots moves each owner's bonds
+    /// with it.
     pub bonds: Vec<BondPair>,
     /// Bonds broken so far, in the order they broke.
     pub broken: Vec<BrokenBond>,
@@ -54,11 +56,10 @@ impl System {
         self.pos.is_empty()
     }
 
-    /// Sort bonds into LAMMPS storage order (by owner id, keeping the given order within an
-    /// owner) so that bond-order tie breaks match `fix bond/break`.
+    /// Group the bonds by their owner's slot, keeping the given order within an owner (a
+    /// stable sort): in id order, LAMMPS's storage order.
     pub fn sort_bonds(&mut self) {
-        let id = &self.id;
-        self.bonds.sort_by_key(|b| id[b.i as usize]);
+        self.bonds.sort_by_key(|b| b.i);
     }
 
     /// Ids `1..=N` in slot order: the labelling of a freshly built state.
@@ -86,19 +87,32 @@ impl System {
     }
 
     /// Move the particles between slots: the particle in slot `order[s]` goes to slot `s`.
-    /// Every per-particle array moves alike and the bonds' ends are relabelled; the bond
-    /// order is kept.
+    /// Every per-particle array moves alike, and each owner's bonds (grouped by owner, see
+    /// [`System::bonds`]) move with it, relabelled and in their order.
     pub fn permute(&mut self, order: &[u32], scratch: &mut Scratch) {
-        fn apply<T: Copy>(a: &mut Vec<T>, order: &[u32], spare: &mut Vec<T>) {
-            spare.clear();
-            spare.extend(order.iter().map(|&i| a[i as usize]));
-            std::mem::swap(a, spare);
-        }
         for a in [&mut self.pos, &mut self.vel, &mut self.force] {
-            apply(a, order, &mut scratch.vectors);
+            gather(a, order, &mut scratch.vectors);
         }
+        self.move_the_rest(order, scratch);
+    }
+
+    /// [`System::permute`] for a move right before the forces are recomputed: the forces
+    /// are cleared instead of moved, and their buffer serves as the spare, so the move
+    /// needs no memory beyond the state's.
+    pub fn permute_clearing_forces(&mut self, order: &[u32], scratch: &mut Scratch) {
+        for a in [&mut self.pos, &mut self.vel] {
+            gather(a, order, &mut self.force);
+        }
+        self.force.clear();
+        self.force.resize(order.len(), Vector3::zeros());
+        self.move_the_rest(order, scratch);
+    }
+
+    /// The moves of [`System::permute`] beyond positions, velocities and forces: bodies,
+    /// ids, and each owner's bonds, relabelled.
+    fn move_the_rest(&mut self, order: &[u32], scratch: &mut Scratch) {
         for a in [&mut self.body, &mut self.id] {
-            apply(a, order, &mut scratch.numbers);
+            gather(a, order, &mut scratch.numbers);
         }
         let new_slot = &mut scratch.numbers;
         new_slot.clear();
@@ -106,10 +120,26 @@ impl System {
         for (s, &i) in order.iter().enumerate() {
             new_slot[i as usize] = s as u32;
         }
-        for b in &mut self.bonds {
-            b.i = new_slot[b.i as usize];
-            b.j = new_slot[b.j as usize];
+        // Where each owner's bonds start in the list, then the owners' runs in the new order.
+        let first = &mut scratch.first;
+        first.clear();
+        first.resize(order.len() + 1, 0);
+        for b in &self.bonds {
+            first[b.i as usize + 1] += 1;
         }
+        for s in 0..order.len() {
+            first[s + 1] += first[s];
+        }
+        let moved = &mut scratch.bonds;
+        moved.clear();
+        for &i in order {
+            let run = &self.bonds[first[i as usize] as usize..first[i as usize + 1] as usize];
+            moved.extend(run.iter().map(|b| BondPair {
+                i: new_slot[b.i as usize],
+                j: new_slot[b.j as usize],
+            }));
+        }
+        std::mem::swap(&mut self.bonds, moved);
     }
 
     /// Put the slots in id order, `id[k] = k + 1`.
@@ -119,9 +149,18 @@ impl System {
     }
 }
 
+/// `a[order[s]]` for every `s`, built in `spare`, which then swaps places with `a`.
+fn gather<T: Copy>(a: &mut Vec<T>, order: &[u32], spare: &mut Vec<T>) {
+    spare.clear();
+    spare.extend(order.iter().map(|&i| a[i as usize]));
+    std::mem::swap(a, spare);
+}
+
 /// Buffers that [`System::permute`] reuses, so that moving particles allocates nothing.
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
     vectors: Vec<Vector3<f64>>,
     numbers: Vec<u32>,
+    first: Vec<u32>,
+    bonds: Vec<BondPair>,
 }

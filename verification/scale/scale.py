@@ -18,7 +18,7 @@ it (0.2 τ: at 10^5 particles the first bonds break 0.16 τ after touching), the
 - writes the data-file deck (`hvi-dem deck`: in.lammps + data.lammps) and measures its size
   (with --deck data it is also the deck LAMMPS runs; --deck both runs both);
 - runs `hvi-dem run` (release build) on the same scene for the same steps: loop seconds
-  (summary wall_seconds), the rest of the process (building the bodies, analysis, output),
+  (summary loop_seconds), the rest of the process (building the bodies, analysis, output),
   peak RSS, atom-steps/s;
 - writes target/scale/results.md: the table, and a plan for 10^8 particles on a cluster
   computed from the measured per-rank cost, labelled as a plan.
@@ -450,14 +450,14 @@ def write_report(m, work):
     say("|---|" + "---|" * (len(kinds) + 1))
     row = lambda name, cells, h: say(f"| {name} | " + " | ".join(cells) + f" | {h} |")
     ls = [lm[k] for k in kinds]
-    hv_rest = hv["wall"] - s["wall_seconds"]
+    hv_rest = hv["wall"] - s["loop_seconds"]
     row("deck written by `hvi-dem deck`", [f"{fmt_bytes_all(st['sizes'])} in {st['deck_seconds']:.1f} s" for st in ls], "—")
     row("whole process, wall", [f"{st['wall']:.1f} s" for st in ls], f"{hv['wall']:.1f} s")
     row("setup (whole − loop)", [f"{st['wall'] - st['loop']:.1f} s" for st in ls],
         f"{hv_rest:.1f} s (bodies, analysis, output)")
     row("setup CPU lines of the log", ["; ".join(f"{k} {v} s" for k, v in st["cpu"]) or "—" for st in ls], "—")
-    row("loop", [f"{st['loop']:.2f} s ({st['steps']} steps)" for st in ls], f"{s['wall_seconds']:.2f} s ({s['steps_done']} steps)")
-    row("atom-steps/s", [f"{n * st['steps'] / st['loop']:.3e}" for st in ls], f"{n * s['steps_done'] / s['wall_seconds']:.3e}")
+    row("loop", [f"{st['loop']:.2f} s ({st['steps']} steps)" for st in ls], f"{s['loop_seconds']:.2f} s ({s['steps_done']} steps)")
+    row("atom-steps/s", [f"{n * st['steps'] / st['loop']:.3e}" for st in ls], f"{n * s['steps_done'] / s['loop_seconds']:.3e}")
     row("per-rank LAMMPS memory allocation (min/avg/max)",
         [" / ".join(f"{x:.0f}" for x in st["mem_mb"]) + " MB" for st in ls], "—")
     row("peak RSS per rank (ru_maxrss)", [" / ".join(fmt_b(x) for x in st["rank_rss"]) for st in ls], fmt_b(hv["rss"]))

@@ -163,10 +163,7 @@ impl Checkpoint<'_> {
         fn f64s(p: &mut impl Write, v: f64) -> std::io::Result<()> {
             p.write_all(&v.to_bits().to_le_bytes())
         }
-        let mut slot = vec![0u32; self.id.len()];
-        for (k, &id) in self.id.iter().enumerate() {
-            slot[id as usize - 1] = k as u32;
-        }
+        let slot = crate::system::slots_by_id(&self.id);
         let vecs = |p: &mut _, v: &[Vector3<f64>]| {
             u64s(p, v.len() as u64)?;
             slot.iter()

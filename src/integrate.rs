@@ -54,7 +54,7 @@ use serde::Serialize;
 
 use crate::forces::{bond_forces, bond_forces_deferring, contact_forces, Potential};
 use crate::model::{bond_rsq, Bond, BondPair, Breaking, Contact, Material, Nominations};
-use crate::neighbor::NeighborList;
+use crate::neighbor::{displaced, NeighborList};
 use crate::system::{BrokenBond, Scratch, System};
 
 /// Wall-clock seconds spent in each stage of the step, summed over the run.
@@ -347,8 +347,7 @@ impl Engine {
             *v += *f * dtf;
             *x += *v * dt;
             *f = Vector3::zeros();
-            let (dx, dy, dz) = (x.x - x0.x, x.y - x0.y, x.z - x0.z);
-            moved |= dx * dx + dy * dy + dz * dz > limit;
+            moved |= displaced(x, x0, limit);
         }
         self.times.integrate += clock.elapsed().as_secs_f64();
         moved

@@ -83,8 +83,7 @@ impl NeighborList {
         }
         let mut moved = false;
         for (x, x0) in pos.iter().zip(&self.at_build) {
-            let (dx, dy, dz) = (x.x - x0.x, x.y - x0.y, x.z - x0.z);
-            moved |= dx * dx + dy * dy + dz * dz > limit;
+            moved |= displaced(x, x0, limit);
         }
         moved
     }
@@ -211,17 +210,23 @@ impl NeighborList {
     }
 }
 
+/// The displacement test of the neighbour decision: `|x − x0|² > limit`, with the
+/// squared length summed x, y, z, left to right.
+#[inline]
+pub fn displaced(x: &Vector3<f64>, x0: &Vector3<f64>, limit: f64) -> bool {
+    let (dx, dy, dz) = (x.x - x0.x, x.y - x0.y, x.z - x0.z);
+    dx * dx + dy * dy + dz * dz > limit
+}
+
 /// Every pair of `pos` closer than `radius`, once each as `[i, j]` with `i < j`, in
 /// ascending order: for checks on a state outside the engine.
 pub fn pairs_within(pos: &[Vector3<f64>], radius: f64) -> Vec<[u32; 2]> {
     let mut nl = NeighborList::new(radius, 0.0);
     let ids: Vec<u32> = (0..pos.len() as u32).collect();
     let order = nl.build(pos, &ids).to_vec();
-    let rsq = radius * radius;
     let mut pairs: Vec<[u32; 2]> = nl
         .rows()
         .flat_map(|(s, row)| row.iter().map(move |&j| (s, j as usize)))
-        .filter(|&(s, j)| (nl.at_build[s] - nl.at_build[j]).norm_squared() < rsq)
         .map(|(s, j)| {
             let (a, b) = (order[s], order[j]);
             [a.min(b), a.max(b)]

@@ -69,11 +69,7 @@ impl System {
 
     /// The slot of each id: `slots_by_id()[id − 1]`.
     pub fn slots_by_id(&self) -> Vec<u32> {
-        let mut slot = vec![0; self.id.len()];
-        for (k, &id) in self.id.iter().enumerate() {
-            slot[id as usize - 1] = k as u32;
-        }
-        slot
+        slots_by_id(&self.id)
     }
 
     /// The values of a per-particle array `a` of this system, in id order.
@@ -147,6 +143,15 @@ impl System {
         let order = self.slots_by_id();
         self.permute(&order, &mut Scratch::default());
     }
+}
+
+/// The slot of each id, given the id of each slot (ids `1..=N` in any order).
+pub fn slots_by_id(id: &[u32]) -> Vec<u32> {
+    let mut slot = vec![0; id.len()];
+    for (k, &i) in id.iter().enumerate() {
+        slot[i as usize - 1] = k as u32;
+    }
+    slot
 }
 
 /// `a[order[s]]` for every `s`, built in `spare`, which then swaps places with `a`.

@@ -51,18 +51,34 @@ pub fn contact_forces(
 }
 
 /// Bond forces (stretched bonds only), in bond-list order, added into `force`; the bond
-/// energy when `tally`.
+/// energy when `tally`. With `watch = Some((above, list))`, the index of every bond with
+/// `rsq > above` is also pushed onto `list`, in bond order (the break watch, see
+/// [`crate::watch`]).
 pub fn bond_forces(
     bond: &Bond,
     bonds: &[BondPair],
     pos: &[Vector3<f64>],
     force: &mut [Vector3<f64>],
     tally: bool,
+    watch: Option<(f64, &mut Vec<u32>)>,
 ) -> f64 {
     let mut energy = 0.0;
-    for &b in bonds {
-        let (d, rsq) = bond_rsq(pos, b);
-        energy += apply_bond(bond, b, d, rsq, force, tally);
+    match watch {
+        None => {
+            for &b in bonds {
+                let (d, rsq) = bond_rsq(pos, b);
+                energy += apply_bond(bond, b, d, rsq, force, tally);
+            }
+        }
+        Some((above, list)) => {
+            for (k, &b) in bonds.iter().enumerate() {
+                let (d, rsq) = bond_rsq(pos, b);
+                if rsq > above {
+                    list.push(k as u32);
+                }
+                energy += apply_bond(bond, b, d, rsq, force, tally);
+            }
+        }
     }
     energy
 }
@@ -87,29 +103,4 @@ fn apply_bond(
     } else {
         0.0
     }
-}
-
-/// [`bond_forces`] with the break check fused in, for the engine's fused path: a bond
-/// with `rsq > cutsq` is not applied but set aside in `deferred` as `(index, rsq)`, in
-/// bond order; every other bond is applied in bond order. One pass over the bonds serves
-/// the break check and the bond stage.
-pub fn bond_forces_deferring(
-    bond: &Bond,
-    bonds: &[BondPair],
-    pos: &[Vector3<f64>],
-    force: &mut [Vector3<f64>],
-    tally: bool,
-    cutsq: f64,
-    deferred: &mut Vec<(u32, f64)>,
-) -> f64 {
-    let mut energy = 0.0;
-    for (k, &b) in bonds.iter().enumerate() {
-        let (d, rsq) = bond_rsq(pos, b);
-        if rsq > cutsq {
-            deferred.push((k as u32, rsq));
-        } else {
-            energy += apply_bond(bond, b, d, rsq, force, tally);
-        }
-    }
-    energy
 }

@@ -29,7 +29,7 @@
 //!
 //! Every vector operation is per component (x, y, z), and `rsq = dx·dx + dy·dy + dz·dz`
 //! summed left to right. The neighbour list's row order is hvi-dem's own (storage order:
-//! neighbour cells in Morton order, by id within a cell, see [`crate::neighbor`]), and so is
+//! neighbour cells in row-major order, by id within a cell, see [`crate::neighbor`]), and so is
 //! the bond order (by the owner's slot, each owner's bonds in the order read); LAMMPS sums
 //! in its own orders (bonds by owner id, with atom sorting off in the deck), so the sums
 //! agree with LAMMPS to round-off, not in every bit. Which bonds break is decided in
@@ -40,9 +40,9 @@
 //!
 //! **Two kernels, one result.** [`Kernel::Stages`] runs the stage list exactly as written.
 //! [`Kernel::Fused`], the default, makes fewer passes over memory: stages 1, 3's
-//! displacement test and 4 run in one pass over the particles; the break check is fused
-//! into the bond stage so that each bond's length is computed once per step, and the force
-//! stages are redone in the rare step where an over-stretched bond survives the rule. It
+//! displacement test and 4 run in one pass over the particles, and the break check
+//! measures only the bonds the previous bond stage listed as possibly over-stretched by
+//! now ([`crate::watch`]), which finds exactly the bonds the full check finds. It
 //! gives the same bits, which
 //! `tests/engine.rs` checks on the canonical scenes. [`Setup::kernel`] is the one place the
 //! kernel is chosen.
@@ -52,10 +52,11 @@ use std::time::Instant;
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use crate::forces::{bond_forces, bond_forces_deferring, contact_forces, Potential};
+use crate::forces::{bond_forces, contact_forces, Potential};
 use crate::model::{bond_rsq, Bond, BondPair, Breaking, Contact, Material, Nominations};
 use crate::neighbor::{displaced, NeighborList};
 use crate::system::{BrokenBond, Scratch, System};
+use crate::watch::BreakWatch;
 
 /// Wall-clock seconds spent in each stage of the step, summed over the run.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -77,8 +78,8 @@ pub struct StageTimes {
 pub enum Kernel {
     /// The stage list as written, one pass per stage: the specification.
     Stages,
-    /// The break check fused into the bond stage (one pass over the bonds instead of
-    /// two), with the force stages redone when an over-stretched bond survives.
+    /// Stages 1, 3's test and 4 in one pass, and a break check over the watched bonds
+    /// only (one pass over the bonds per step instead of two).
     #[default]
     Fused,
 }
@@ -123,6 +124,8 @@ struct BreakScratch {
     candidates: Vec<(u32, f64)>,
     /// Indices of the bonds breaking now, ascending.
     breaking_now: Vec<u32>,
+    /// The bonds the next check measures, for the fused kernel.
+    watch: BreakWatch,
 }
 
 impl BreakScratch {
@@ -218,7 +221,7 @@ impl Engine {
         self.force_clear();
         Potential {
             contact: self.contact(true),
-            bond: self.bonds(true),
+            bond: self.bonds(true, None),
         }
     }
 
@@ -235,11 +238,11 @@ impl Engine {
     fn step_by_stages(&mut self, tally: bool) -> Tally {
         self.initial_integrate();
         self.step += 1;
-        let breaks = self.post_integrate();
+        let breaks = self.post_integrate(None);
         self.neighbor_decide();
         self.force_clear();
         let contact = self.contact(tally);
-        let bond = self.bonds(tally);
+        let bond = self.bonds(tally, None);
         self.final_integrate();
         Tally {
             breaks,
@@ -247,66 +250,25 @@ impl Engine {
         }
     }
 
-    /// The step with stages 1, 3's test and 4 in one pass, and the break check fused into
-    /// the bond stage. Neither the neighbour
-    /// decision nor the contact stage depends on the bonds, so checking the bonds after
-    /// them changes nothing; see `Engine::bonds_checking_breaks` for why the bond forces
-    /// are the stage list's.
+    /// The step with stages 1, 3's test and 4 in one pass, and the break check over the
+    /// watched bonds. The stages run in the stage list's order on the same values, so the
+    /// bits are the stage list's.
     fn step_fused(&mut self, tally: bool) -> Tally {
-        if self.integrate_test_clear() {
+        let (moved, drift) = self.integrate_test_clear();
+        self.step += 1;
+        let breaks = self.post_integrate(Some(drift));
+        if moved {
             let clock = Instant::now();
             self.rebuild(None);
             self.times.neighbor += clock.elapsed().as_secs_f64();
         }
-        self.step += 1;
         let contact = self.contact(tally);
-        let (bond, breaks) = self.bonds_checking_breaks(tally);
+        let bond = self.bonds(tally, Some(drift));
         self.final_integrate();
         Tally {
             breaks,
             potential: tally.then_some(Potential { contact, bond }),
         }
-    }
-
-    /// Stages 2 and 6 in one pass over the bonds: a bond over r_cut is set aside, every
-    /// other one applied in bond order; then the rule picks which of those set aside break,
-    /// and they are removed and booked as in `Engine::post_integrate`. When every
-    /// candidate breaks, the forces are the stage list's: the same bonds were applied in
-    /// the same order. When one survives, its force belongs at its place in the list, so
-    /// the force clear, contact and bond stages are redone on the new bond list (a few
-    /// steps in a hundred, during fragmentation). Returns the bond energy and the breaks.
-    fn bonds_checking_breaks(&mut self, tally: bool) -> (f64, usize) {
-        let (Some(breaking), Some(bond)) = (self.breaking, self.bond) else {
-            return (self.bonds(tally), 0);
-        };
-        let clock = Instant::now();
-        let (s, scratch) = (&mut self.sys, &mut self.scratch);
-        scratch.candidates.clear();
-        let cutsq = breaking.r_cut * breaking.r_cut;
-        let energy = bond_forces_deferring(
-            &bond,
-            &s.bonds,
-            &s.pos,
-            &mut s.force,
-            tally,
-            cutsq,
-            &mut scratch.candidates,
-        );
-        self.times.bonds += clock.elapsed().as_secs_f64();
-        if scratch.candidates.is_empty() {
-            return (energy, 0);
-        }
-        let clock = Instant::now();
-        scratch.select(breaking, &s.bonds, &s.id);
-        let survivors = scratch.candidates.len() > scratch.breaking_now.len();
-        let breaks = self.remove_broken(&bond);
-        self.times.breaking += clock.elapsed().as_secs_f64();
-        if !survivors {
-            return (energy, breaks);
-        }
-        self.force_clear();
-        self.contact(tally);
-        (self.bonds(tally), breaks)
     }
 
     /// Stage 1: half kick `v += ½ dt F/m`, then drift `x += dt v`, particle by particle.
@@ -323,9 +285,10 @@ impl Engine {
 
     /// Stages 1, 3 and 4 in one pass over the particles, for the fused kernel: half kick
     /// and drift as in stage 1, then the displacement test of stage 3 and the force clear
-    /// of stage 4, particle by particle. Returns whether the neighbour list must be rebuilt.
-    /// The operations and comparisons are those of the stages, so the bits are too.
-    fn integrate_test_clear(&mut self) -> bool {
+    /// of stage 4, particle by particle. Returns whether the neighbour list must be rebuilt,
+    /// and the largest drift `|dt v|` (σ) for the break watch. The operations and
+    /// comparisons are those of the stages, so the bits are too.
+    fn integrate_test_clear(&mut self) -> (bool, f64) {
         let clock = Instant::now();
         let (dtf, dt) = (0.5 * self.dt / self.sys.mass, self.dt);
         let limit = self.nl.displacement_limit_sq();
@@ -336,7 +299,7 @@ impl Engine {
             s.pos.len(),
             "the list is built for the state"
         );
-        let mut moved = false;
+        let (mut moved, mut drift_sq) = (false, 0.0f64);
         for (((x, v), f), x0) in s
             .pos
             .iter_mut()
@@ -345,19 +308,22 @@ impl Engine {
             .zip(at_build)
         {
             *v += *f * dtf;
-            *x += *v * dt;
+            let dx = *v * dt;
+            *x += dx;
             *f = Vector3::zeros();
             moved |= displaced(x, x0, limit);
+            drift_sq = drift_sq.max(dx.x * dx.x + dx.y * dx.y + dx.z * dx.z);
         }
         self.times.integrate += clock.elapsed().as_secs_f64();
-        moved
+        (moved, drift_sq.sqrt())
     }
 
     /// Stage 2, `fix bond/break`: every bond with `rsq > r_cut²` at the new positions is a
     /// candidate; the rule picks which break; those are removed from the bond list (the
     /// rest keep their order) and booked with their energy and breaking defect. Returns
-    /// the number broken.
-    fn post_integrate(&mut self) -> usize {
+    /// the number broken. Given the step's largest drift (the fused kernel), only the
+    /// watched bonds are measured when the watch covers that drift: the same candidates.
+    fn post_integrate(&mut self, drift: Option<f64>) -> usize {
         let (Some(breaking), Some(bond)) = (self.breaking, self.bond) else {
             return 0;
         };
@@ -365,11 +331,15 @@ impl Engine {
         let cutsq = breaking.r_cut * breaking.r_cut;
         let (s, scratch) = (&mut self.sys, &mut self.scratch);
         scratch.candidates.clear();
-        for (k, &b) in s.bonds.iter().enumerate() {
-            let (_, rsq) = bond_rsq(&s.pos, b);
+        let mut check = |k: u32| {
+            let (_, rsq) = bond_rsq(&s.pos, s.bonds[k as usize]);
             if rsq > cutsq {
-                scratch.candidates.push((k as u32, rsq));
+                scratch.candidates.push((k, rsq));
             }
+        };
+        match drift.and_then(|m| scratch.watch.covering(m)) {
+            Some(watched) => watched.iter().for_each(|&k| check(k)),
+            None => (0..s.bonds.len() as u32).for_each(check),
         }
         let mut breaks = 0;
         if !scratch.candidates.is_empty() {
@@ -411,15 +381,21 @@ impl Engine {
                     * (length - before).abs(),
             });
         }
-        self.scratch.breaking_now.sort_unstable();
-        let mut gone = self.scratch.breaking_now.iter().peekable();
-        let mut k = 0u32;
-        s.bonds.retain(|_| {
-            let broken = gone.next_if_eq(&&k).is_some();
-            k += 1;
-            !broken
-        });
-        self.scratch.breaking_now.len()
+        // LAMMPS's shift-down: the bonds between two broken ones move down in one copy, and
+        // those before the first broken one stay where they are.
+        let gone = &mut self.scratch.breaking_now;
+        gone.sort_unstable();
+        let Some(&first) = gone.first() else {
+            return 0;
+        };
+        let mut to = first as usize;
+        for (w, &k) in gone.iter().enumerate() {
+            let end = gone.get(w + 1).map_or(s.bonds.len(), |&next| next as usize);
+            s.bonds.copy_within(k as usize + 1..end, to);
+            to += end - (k as usize + 1);
+        }
+        s.bonds.truncate(to);
+        gone.len()
     }
 
     /// Stage 3: when some particle has moved more than skin/2 since the last build, move
@@ -460,14 +436,24 @@ impl Engine {
     }
 
     /// Stage 6: bond forces in bond-list order; the bond energy when `tally` (0 otherwise,
-    /// and 0 without a bond term).
-    fn bonds(&mut self, tally: bool) -> f64 {
+    /// and 0 without a bond term). Given the step's largest drift (the fused kernel) and
+    /// breaking on, it lists the bonds the next break check must measure; otherwise the
+    /// watch is forgotten and the next check measures every bond.
+    fn bonds(&mut self, tally: bool, drift: Option<f64>) -> f64 {
         let Some(bond) = self.bond else {
             return 0.0;
         };
         let clock = Instant::now();
-        let s = &mut self.sys;
-        let e = bond_forces(&bond, &s.bonds, &s.pos, &mut s.force, tally);
+        let (s, watch) = (&mut self.sys, &mut self.scratch.watch);
+        let listing = match (self.breaking, drift) {
+            (Some(breaking), Some(m)) => Some((watch.start(breaking.r_cut, m), watch)),
+            _ => {
+                watch.forget();
+                None
+            }
+        };
+        let listing = listing.map(|(above, w)| (above, w.list()));
+        let e = bond_forces(&bond, &s.bonds, &s.pos, &mut s.force, tally, listing);
         self.times.bonds += clock.elapsed().as_secs_f64();
         e
     }

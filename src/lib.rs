@@ -41,3 +41,4 @@ pub mod stability;
 pub mod sweep;
 pub mod system;
 pub mod units;
+pub mod watch;

@@ -126,8 +126,8 @@ fn without_breaking_the_ledger_is_second_order() {
 /// The fused kernel gives the stage list's bits: at every step the same breaks and
 /// energies, every 25 steps and at the end the same positions, velocities, forces, bond
 /// list and broken bonds. Run on the canonical cross-check scenes, the restart scenes
-/// (one of which has an over-stretched bond surviving step 1, so the fused kernel's redo
-/// is exercised) and the first 1000 steps of the default impact.
+/// (one of which has an over-stretched bond surviving step 1, which the next check must
+/// find again through the break watch) and the first 1000 steps of the default impact.
 #[test]
 fn the_fused_kernel_gives_the_stage_lists_bits() {
     use hvi_dem::integrate::{Kernel, Setup};
@@ -153,7 +153,7 @@ fn the_fused_kernel_gives_the_stage_lists_bits() {
     let mut default = Scene::default_scene();
     default.run.steps = Some(1000);
     scenes.push(("default".into(), default));
-    let mut redone = 0;
+    let mut survived = 0;
     for (name, scene) in &scenes {
         let sys = scene.build().unwrap();
         let start = |kernel| {
@@ -188,13 +188,13 @@ fn the_fused_kernel_gives_the_stage_lists_bits() {
                 assert!(bits(&a) == bits(&b), "{name}: state differs at step {step}");
             }
             let s = a.state();
-            redone +=
+            survived +=
                 usize::from(s.bonds.iter().any(|bd| {
                     (s.pos[bd.i as usize] - s.pos[bd.j as usize]).norm_squared() > cutsq
                 }));
         }
     }
-    assert!(redone > 0, "no step had a surviving over-stretched bond");
+    assert!(survived > 0, "no step had a surviving over-stretched bond");
 }
 
 /// The storage order is a function of the positions and ids alone: the same state handed

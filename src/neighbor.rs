@@ -108,11 +108,11 @@ impl NeighborList {
     pub fn build(&mut self, x: &[Vector3<f64>], id: &[u32]) -> &[u32] {
         self.builds += 1;
         self.start.clear();
-        self.list.clear();
         self.start.push(0);
         self.order.clear();
         self.at_build.clear();
         if x.is_empty() {
+            self.list.clear();
             return &self.order;
         }
         let grid = Grid::of(x, self.radius);
@@ -159,54 +159,63 @@ impl NeighborList {
     }
 
     /// The rows, cell by cell in cell order: each particle with the later particles of
-    /// its own cell, then those of the 13 forward cells in [`forward_cells`] order.
+    /// its own cell, then those of the 13 forward cells, the offsets `(dz, dy, dx)` after
+    /// `(0, 0, 0)` in lexicographic order.
+    ///
+    /// Cells next to each other in a row hold consecutive slots, so the forward cells are
+    /// five runs of slots: the own cell with the next one, `(0, 0, 1)`; then, row by row,
+    /// `(0, 1, −1..=1)`, `(1, −1, −1..=1)`, `(1, 0, −1..=1)`, `(1, 1, −1..=1)`. Each particle
+    /// scans those runs, in that order, straight from the positions at the build.
     fn pair_cells(&mut self, grid: &Grid) {
         let rsq_max = self.radius * self.radius;
-        let offsets = forward_cells();
         let (at, cell_start) = (&self.at_build, &self.cell_start);
         let (list, start) = (&mut self.list, &mut self.start);
-        let d = grid.dims.map(|n| n as isize);
-        // The cell's own particles, then those of its forward cells, with their slots: a
-        // particle's candidates are the entries after its own, in one contiguous run.
-        let mut near: Vec<(Vector3<f64>, u32)> = Vec::new();
-        let slots = |a: usize, b: usize| (a..b).map(|j| (at[j], j as u32));
+        let d = grid.dims;
+        let slot = |cell: usize| cell_start[cell] as usize;
+        let mut runs = [(0, 0); 5];
+        let mut used = 0;
         for c in 0..grid.cells() {
-            let (first, end) = (cell_start[c] as usize, cell_start[c + 1] as usize);
+            let (first, end) = (slot(c), slot(c + 1));
             if first == end {
                 continue;
             }
-            let c = c as isize;
             let (cx, cy, cz) = (c % d.x, (c / d.x) % d.y, c / (d.x * d.y));
-            near.clear();
-            near.extend(slots(first, end));
-            for &(dz, dy, dx) in &offsets {
-                let (x, y, z) = (cx + dx, cy + dy, cz + dz);
-                if x < 0 || y < 0 || x >= d.x || y >= d.y || z >= d.z {
-                    continue;
+            let (lo, hi) = (cx.saturating_sub(1), (cx + 1).min(d.x - 1));
+            runs[0] = (first, slot(c + 1 + usize::from(cx + 1 < d.x)));
+            let mut n = 1;
+            for (dz, dy) in [(0, 1), (1, -1), (1, 0), (1, 1)] {
+                let (y, z) = (cy.wrapping_add_signed(dy), cz + dz);
+                if y < d.y && z < d.z {
+                    let row = (z * d.y + y) * d.x;
+                    runs[n] = (slot(row + lo), slot(row + hi + 1));
+                    n += 1;
                 }
-                let cell = ((z * d.y + y) * d.x + x) as usize;
-                near.extend(slots(
-                    cell_start[cell] as usize,
-                    cell_start[cell + 1] as usize,
-                ));
             }
-            for (q, xi) in at[first..end].iter().enumerate() {
+            let total: usize = runs[..n].iter().map(|&(a, b)| b - a).sum();
+            for p in first..end {
+                runs[0].0 = p + 1;
+                let need = total - (p + 1 - first);
+                if list.len() < used + need {
+                    // Grown, never cleared: only slots past the longest list so far are
+                    // zeroed, and each candidate is written once.
+                    list.resize(used + need, 0);
+                }
                 // Branch-free: every candidate is written, and kept only if within range
                 // (about one in seven is, so a branch would mispredict often).
-                let candidates = &near[q + 1..];
-                let len = list.len();
-                list.resize(len + candidates.len(), 0);
-                let out = &mut list[len..];
+                let (xi, out) = (at[p], &mut list[used..used + need]);
                 let mut kept = 0;
-                for &(x, j) in candidates {
-                    let (dx, dy, dz) = (xi.x - x.x, xi.y - x.y, xi.z - x.z);
-                    out[kept] = j;
-                    kept += usize::from(dx * dx + dy * dy + dz * dz < rsq_max);
+                for &(a, b) in &runs[..n] {
+                    for (j, x) in (a..b).zip(&at[a..b]) {
+                        let (dx, dy, dz) = (xi.x - x.x, xi.y - x.y, xi.z - x.z);
+                        out[kept] = j as u32;
+                        kept += usize::from(dx * dx + dy * dy + dz * dz < rsq_max);
+                    }
                 }
-                list.truncate(len + kept);
-                start.push(list.len() as u32);
+                used += kept;
+                start.push(used as u32);
             }
         }
+        list.truncate(used);
     }
 }
 
@@ -269,24 +278,6 @@ impl Grid {
         let c = Vector3::new(c.x.min(d.x - 1), c.y.min(d.y - 1), c.z.min(d.z - 1));
         ((c.z * d.y + c.y) * d.x + c.x) as u32
     }
-}
-
-/// The 13 neighbour-cell offsets `(dz, dy, dx)` lexicographically after `(0, 0, 0)`, in
-/// that order: with the own cell, each pair of cells is visited once.
-fn forward_cells() -> [(isize, isize, isize); 13] {
-    let mut out = [(0, 0, 0); 13];
-    let mut k = 0;
-    for dz in 0..=1 {
-        for dy in -1..=1 {
-            for dx in -1..=1 {
-                if (dz, dy, dx) > (0, 0, 0) {
-                    out[k] = (dz, dy, dx);
-                    k += 1;
-                }
-            }
-        }
-    }
-    out
 }
 
 /// Axis-aligned bounding box of `pos`.
@@ -354,6 +345,13 @@ mod tests {
         moved[17].x += 0.002;
         assert!(nl.needs_rebuild(&moved));
         assert!(nl.needs_rebuild(&x[1..]));
+        // A list built again, for fewer particles, holds only their pairs.
+        nl.build(&pos[..150], &ids[..150]);
+        let rows: usize = nl.rows().map(|(_, row)| row.len()).sum();
+        assert_eq!(rows, nl.pair_count());
+        assert_eq!(nl.pair_count(), pairs_within(&pos[..150], 1.42).len());
+        nl.build(&[], &[]);
+        assert_eq!(nl.pair_count(), 0);
     }
 
     #[test]

@@ -126,13 +126,14 @@ def main():
     ap.add_argument("--sizes", type=int, nargs="+", default=[25000, 100000], help="sizes run against LAMMPS")
     ap.add_argument("--scale-sizes", type=int, nargs="+", default=[10000, 30000, 100000, 300000, 1000000])
     ap.add_argument("--repeats", type=int, default=3, help="runs of each code per size (alternating)")
+    ap.add_argument("--scale-repeats", type=int, default=2, help="runs of each scaling size (fastest kept)")
     ap.add_argument("--steps", type=int, default=1500)
     ap.add_argument("--quick", action="store_true", help="10k vs LAMMPS twice, scaling 10k–100k")
     ap.add_argument("--bin", default=str(ROOT / "target/release/hvi-dem"), help="hvi-dem binary")
     ap.add_argument("--work", default=str(ROOT / "target/bench"), help="scratch folder")
     a = ap.parse_args()
     if a.quick:
-        a.sizes, a.scale_sizes, a.repeats = [10000], [10000, 30000, 100000], 2
+        a.sizes, a.scale_sizes, a.repeats, a.scale_repeats = [10000], [10000, 30000, 100000], 2, 1
     if a.bin == str(ROOT / "target/release/hvi-dem"):
         subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
     lmp, lenv = find_lmp()
@@ -175,19 +176,28 @@ def main():
     say()
     say("## hvi-dem cost against size (single-threaded)")
     say()
-    say("| particles | loop seconds | atom-steps/s | peak RSS | neighbour builds |")
+    say(f"Each size run {a.scale_repeats} times, in passes over the sizes up and down alternately;")
+    say("the exponent is fitted to the fastest run of each size (the machine's load only adds time).")
+    say()
+    say("| particles | loop seconds, fastest (slowest) | atom-steps/s | peak RSS | neighbour builds |")
     say("|---|---|---|---|---|")
+    runs = {}
+    for k in range(a.scale_repeats):
+        for target in (a.scale_sizes if k % 2 == 0 else a.scale_sizes[::-1]):
+            tag, text = scene_text(target, a.steps)
+            d = work / tag
+            d.mkdir(exist_ok=True)
+            (d / "scene.toml").write_text(text)
+            _, rss, _ = run_child([a.bin, "run", "scene.toml", "--out", "run", "--force"], d)
+            s = json.loads((d / "run/summary.json").read_text())
+            runs.setdefault(target, []).append((s["loop_seconds"], rss, s))
     pts = []
     for target in a.scale_sizes:
-        tag, text = scene_text(target, a.steps)
-        d = work / tag
-        d.mkdir(exist_ok=True)
-        (d / "scene.toml").write_text(text)
-        _, rss, _ = run_child([a.bin, "run", "scene.toml", "--out", "run", "--force"], d)
-        s = json.loads((d / "run/summary.json").read_text())
-        splits[tag] = s["stage_seconds"] | {"output": s["output_seconds"], "total": s["loop_seconds"]}
-        pts.append((s["particles"], s["loop_seconds"]))
-        say(f"| {s['particles']} | {s['loop_seconds']:.2f} | {s['particles'] * s['steps_done'] / s['loop_seconds']:.3e} | {rss / 1e6:.1f} MB | {s['neighbor_builds']} |")
+        loop, rss, s = min(runs[target], key=lambda r: r[0])
+        slowest = max(r[0] for r in runs[target])
+        splits[scene_text(target, a.steps)[0]] = s["stage_seconds"] | {"output": s["output_seconds"], "total": loop}
+        pts.append((s["particles"], loop))
+        say(f"| {s['particles']} | {loop:.2f} ({slowest:.2f}) | {s['particles'] * s['steps_done'] / loop:.3e} | {max(r[1] for r in runs[target]) / 1e6:.1f} MB | {s['neighbor_builds']} |")
     xs, ys = [math.log(p[0]) for p in pts], [math.log(p[1]) for p in pts]
     mx, my = statistics.mean(xs), statistics.mean(ys)
     slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)

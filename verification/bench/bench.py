@@ -126,7 +126,7 @@ def main():
     ap.add_argument("--sizes", type=int, nargs="+", default=[25000, 100000], help="sizes run against LAMMPS")
     ap.add_argument("--scale-sizes", type=int, nargs="+", default=[10000, 30000, 100000, 300000, 1000000])
     ap.add_argument("--repeats", type=int, default=3, help="runs of each code per size (alternating)")
-    ap.add_argument("--scale-repeats", type=int, default=2, help="runs of each scaling size (fastest kept)")
+    ap.add_argument("--scale-repeats", type=int, default=2, help="rounds of each pair of neighbouring scaling sizes")
     ap.add_argument("--steps", type=int, default=1500)
     ap.add_argument("--quick", action="store_true", help="10k vs LAMMPS twice, scaling 10k–100k")
     ap.add_argument("--bin", default=str(ROOT / "target/release/hvi-dem"), help="hvi-dem binary")
@@ -176,33 +176,47 @@ def main():
     say()
     say("## hvi-dem cost against size (single-threaded)")
     say()
-    say(f"Each size run {a.scale_repeats} times, in passes over the sizes up and down alternately;")
-    say("the exponent is fitted to the fastest run of each size (the machine's load only adds time).")
+    say(f"Neighbouring sizes are run in turn, {a.scale_repeats} rounds of (smaller, larger), so that each")
+    say("time ratio compares runs made a minute apart.")
+    say()
+    say("| sizes | particles | median time ratio (min–max) | local exponent |")
+    say("|---|---|---|---|")
+    runs = {}
+
+    def hv_run(target):
+        tag, text = scene_text(target, a.steps)
+        d = work / tag
+        d.mkdir(exist_ok=True)
+        (d / "scene.toml").write_text(text)
+        _, rss, _ = run_child([a.bin, "run", "scene.toml", "--out", "run", "--force"], d)
+        s = json.loads((d / "run/summary.json").read_text())
+        runs.setdefault(target, []).append((s["loop_seconds"], rss, s))
+        return s["loop_seconds"], s["particles"]
+
+    log_ratio = 0.0
+    for lo, hi in zip(a.scale_sizes, a.scale_sizes[1:]):
+        ratios = []
+        for _ in range(a.scale_repeats):
+            (t_lo, n_lo), (t_hi, n_hi) = hv_run(lo), hv_run(hi)
+            ratios.append(t_hi / t_lo)
+        r = statistics.median(ratios)
+        log_ratio += math.log(r)
+        say(f"| {scene_text(lo, a.steps)[0]} → {scene_text(hi, a.steps)[0]} | {n_lo} → {n_hi} | {r:.3f} ({min(ratios):.3f}–{max(ratios):.3f}) | {math.log(r) / math.log(n_hi / n_lo):.3f} |")
     say()
     say("| particles | loop seconds, fastest (slowest) | atom-steps/s | peak RSS | neighbour builds |")
     say("|---|---|---|---|---|")
-    runs = {}
-    for k in range(a.scale_repeats):
-        for target in (a.scale_sizes if k % 2 == 0 else a.scale_sizes[::-1]):
-            tag, text = scene_text(target, a.steps)
-            d = work / tag
-            d.mkdir(exist_ok=True)
-            (d / "scene.toml").write_text(text)
-            _, rss, _ = run_child([a.bin, "run", "scene.toml", "--out", "run", "--force"], d)
-            s = json.loads((d / "run/summary.json").read_text())
-            runs.setdefault(target, []).append((s["loop_seconds"], rss, s))
-    pts = []
     for target in a.scale_sizes:
-        loop, rss, s = min(runs[target], key=lambda r: r[0])
+        loop, _, s = min(runs[target], key=lambda r: r[0])
         slowest = max(r[0] for r in runs[target])
         splits[scene_text(target, a.steps)[0]] = s["stage_seconds"] | {"output": s["output_seconds"], "total": loop}
-        pts.append((s["particles"], loop))
         say(f"| {s['particles']} | {loop:.2f} ({slowest:.2f}) | {s['particles'] * s['steps_done'] / loop:.3e} | {max(r[1] for r in runs[target]) / 1e6:.1f} MB | {s['neighbor_builds']} |")
+    pts = [(min(runs[t], key=lambda r: r[0])[2]["particles"], min(r[0] for r in runs[t])) for t in a.scale_sizes]
     xs, ys = [math.log(p[0]) for p in pts], [math.log(p[1]) for p in pts]
     mx, my = statistics.mean(xs), statistics.mean(ys)
     slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
     say()
-    say(f"cost exponent (least squares of log time on log N, {pts[0][0]}–{pts[-1][0]} particles): {slope:.3f}")
+    say(f"cost exponent, {pts[0][0]}–{pts[-1][0]} particles: {slope:.3f} (least squares of log time on log N,")
+    say(f"fastest run of each size; the machine's load only adds time); {log_ratio / math.log(pts[-1][0] / pts[0][0]):.3f} from the chained median ratios")
     say()
     say("## hvi-dem per-stage split (share of the loop time)")
     say()

@@ -446,13 +446,12 @@ impl Engine {
         let clock = Instant::now();
         let (s, watch) = (&mut self.sys, &mut self.scratch.watch);
         let listing = match (self.breaking, drift) {
-            (Some(breaking), Some(m)) => Some((watch.start(breaking.r_cut, m), watch)),
+            (Some(breaking), Some(m)) => Some(watch.start(breaking.r_cut, m)),
             _ => {
                 watch.forget();
                 None
             }
         };
-        let listing = listing.map(|(above, w)| (above, w.list()));
         let e = bond_forces(&bond, &s.bonds, &s.pos, &mut s.force, tally, listing);
         self.times.bonds += clock.elapsed().as_secs_f64();
         e

@@ -37,24 +37,16 @@ pub struct BreakWatch {
 
 impl BreakWatch {
     /// Start a listing at a bond stage that follows a step whose largest drift was
-    /// `drift` (σ): returns the squared length above which a bond must be listed with
-    /// [`BreakWatch::list`]. Bonds are then listed in bond order. When the margin reaches
-    /// `r_cut` every bond is listed (the threshold is −1).
-    pub fn start(&mut self, r_cut: f64, drift: f64) -> f64 {
+    /// `drift` (σ): returns the squared length above which a bond must be listed, and the
+    /// list to push its index onto, in bond order. When the margin reaches `r_cut` every
+    /// bond is listed (the threshold is −1).
+    pub fn start(&mut self, r_cut: f64, drift: f64) -> (f64, &mut Vec<u32>) {
         let margin = 4.0 * drift + slack();
         self.bonds.clear();
         self.margin = Some(margin);
         let floor = r_cut - margin;
-        if floor > 0.0 {
-            floor * floor
-        } else {
-            -1.0
-        }
-    }
-
-    /// Where the bond stage writes its listing: the bond indices, in bond order.
-    pub fn list(&mut self) -> &mut Vec<u32> {
-        &mut self.bonds
+        let above = if floor > 0.0 { floor * floor } else { -1.0 };
+        (above, &mut self.bonds)
     }
 
     /// Forget the listing: the bond list changed order or no stage listed.
@@ -78,15 +70,15 @@ mod tests {
     fn a_listing_covers_drifts_below_half_its_margin_only() {
         let mut w = BreakWatch::default();
         assert!(w.covering(0.0).is_none(), "no listing yet");
-        let sq = w.start(1.5, 0.01);
+        let (sq, list) = w.start(1.5, 0.01);
         assert!((sq - (1.5f64 - 0.04 - slack()).powi(2)).abs() < 1e-12);
-        w.list().push(3);
+        list.push(3);
         assert_eq!(w.covering(0.0199), Some(&[3u32][..]));
         assert!(w.covering(0.02).is_none(), "2m reaches the margin");
         w.forget();
         assert!(w.covering(0.0).is_none());
         assert_eq!(
-            w.start(1.5, 1.0),
+            w.start(1.5, 1.0).0,
             -1.0,
             "a margin past r_cut lists every bond"
         );

@@ -42,10 +42,13 @@
 //! [`Kernel::Fused`], the default, makes fewer passes over memory: stages 1, 3's
 //! displacement test and 4 run in one pass over the particles, and the break check
 //! measures only the bonds the previous bond stage listed as possibly over-stretched by
-//! now ([`crate::watch`]), which finds exactly the bonds the full check finds. It
-//! gives the same bits, which
-//! `tests/engine.rs` checks on the canonical scenes. [`Setup::kernel`] is the one place the
-//! kernel is chosen.
+//! now ([`crate::watch`]), which finds exactly the bonds the full check finds. Between
+//! the steps of one [`Engine::advance`] it also leaves stage 7 to the next step's pass,
+//! which adds `½ dt F/m` twice, stage 7's kick then stage 1's, with the same forces as
+//! the stage list adds them; the last step of the call runs stage 7 itself, so the state
+//! a caller sees is always complete. It gives the same bits, which `tests/engine.rs`
+//! checks on the canonical scenes. [`Setup::kernel`] is the one place the kernel is
+//! chosen.
 
 use std::time::Instant;
 
@@ -78,8 +81,9 @@ pub struct StageTimes {
 pub enum Kernel {
     /// The stage list as written, one pass per stage: the specification.
     Stages,
-    /// Stages 1, 3's test and 4 in one pass, and a break check over the watched bonds
-    /// only (one pass over the bonds per step instead of two).
+    /// Stages 1, 3's test and 4 in one pass (with the previous step's stage 7 when the
+    /// step is not the first of an [`Engine::advance`]), and a break check over the
+    /// watched bonds only (one pass over the bonds per step instead of two).
     #[default]
     Fused,
 }
@@ -166,6 +170,9 @@ pub struct Engine {
     times: StageTimes,
     scratch: BreakScratch,
     moving: Scratch,
+    /// Inside [`Engine::advance`] with the fused kernel: the velocities still lack the
+    /// last step's stage 7, which the next step's pass adds first. Never true between calls.
+    lagging: bool,
 }
 
 impl Engine {
@@ -210,6 +217,7 @@ impl Engine {
             times: StageTimes::default(),
             scratch: BreakScratch::default(),
             moving: Scratch::default(),
+            lagging: false,
         }
     }
 
@@ -228,9 +236,38 @@ impl Engine {
     /// One velocity-Verlet step, by the kernel the setup chose. Energies are tallied when
     /// `tally`.
     pub fn step(&mut self, tally: bool) -> Tally {
+        self.advance(1, tally)
+    }
+
+    /// `steps` velocity-Verlet steps, by the kernel the setup chose, for a caller that
+    /// reads the state only after the last: the fused kernel then folds each step's stage
+    /// 7 into the next step's pass. Energies are tallied at the last step when `tally`;
+    /// the breaks are those of all the steps. The same bits as `steps` calls of
+    /// [`Engine::step`]; no step, no energies.
+    pub fn advance(&mut self, steps: u64, tally: bool) -> Tally {
+        let mut breaks = 0;
+        for _ in 1..steps {
+            breaks += self.one_step(false, false).breaks;
+        }
+        if steps == 0 {
+            return Tally {
+                breaks,
+                potential: None,
+            };
+        }
+        let done = self.one_step(tally, true);
+        Tally {
+            breaks: breaks + done.breaks,
+            ..done
+        }
+    }
+
+    /// One step by the setup's kernel; `last` of its call, or the next step's pass adds
+    /// its stage 7 (fused kernel).
+    fn one_step(&mut self, tally: bool, last: bool) -> Tally {
         match self.kernel {
             Kernel::Stages => self.step_by_stages(tally),
-            Kernel::Fused => self.step_fused(tally),
+            Kernel::Fused => self.step_fused(tally, last),
         }
     }
 
@@ -251,9 +288,10 @@ impl Engine {
     }
 
     /// The step with stages 1, 3's test and 4 in one pass, and the break check over the
-    /// watched bonds. The stages run in the stage list's order on the same values, so the
-    /// bits are the stage list's.
-    fn step_fused(&mut self, tally: bool) -> Tally {
+    /// watched bonds; stage 7 runs when the step is the `last` of its call and is left to
+    /// the next step's pass otherwise. The stages run in the stage list's order on the
+    /// same values, so the bits are the stage list's.
+    fn step_fused(&mut self, tally: bool, last: bool) -> Tally {
         let (moved, drift) = self.integrate_test_clear();
         self.step += 1;
         let breaks = self.post_integrate(Some(drift));
@@ -264,7 +302,11 @@ impl Engine {
         }
         let contact = self.contact(tally);
         let bond = self.bonds(tally, Some(drift));
-        self.final_integrate();
+        if last {
+            self.final_integrate();
+        } else {
+            self.lagging = true;
+        }
         Tally {
             breaks,
             potential: tally.then_some(Potential { contact, bond }),
@@ -283,9 +325,10 @@ impl Engine {
         self.times.integrate += clock.elapsed().as_secs_f64();
     }
 
-    /// Stages 1, 3 and 4 in one pass over the particles, for the fused kernel: half kick
-    /// and drift as in stage 1, then the displacement test of stage 3 and the force clear
-    /// of stage 4, particle by particle. Returns whether the neighbour list must be rebuilt,
+    /// Stages 1, 3 and 4 in one pass over the particles, for the fused kernel: the
+    /// previous step's stage 7 when it was left to this pass (`lagging`), half kick and
+    /// drift as in stage 1, then the displacement test of stage 3 and the force clear of
+    /// stage 4, particle by particle. Returns whether the neighbour list must be rebuilt,
     /// and the largest drift `|dt v|` (σ) for the break watch. The operations and
     /// comparisons are those of the stages, so the bits are too.
     fn integrate_test_clear(&mut self) -> (bool, f64) {
@@ -293,6 +336,7 @@ impl Engine {
         let (dtf, dt) = (0.5 * self.dt / self.sys.mass, self.dt);
         let limit = self.nl.displacement_limit_sq();
         let at_build = self.nl.positions_at_build();
+        let lagging = std::mem::take(&mut self.lagging);
         let s = &mut self.sys;
         assert_eq!(
             at_build.len(),
@@ -307,6 +351,9 @@ impl Engine {
             .zip(s.force.iter_mut())
             .zip(at_build)
         {
+            if lagging {
+                *v += *f * dtf;
+            }
             *v += *f * dtf;
             let dx = *v * dt;
             *x += dx;

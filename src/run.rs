@@ -394,19 +394,24 @@ impl Job<'_> {
         }
         let bar = progress_bar(steps, self.opts.progress);
         bar.set_position(engine.steps_taken());
+        // Steps between polls for an interrupt (and progress updates).
+        let poll = 16;
         let loop_clock = Instant::now();
-        for step in engine.steps_taken() + 1..=steps {
-            // Every step that writes output is checked first, so no output holds a
-            // non-finite value or a state past a ledger jump (NaN propagates, so a blow-up
-            // between outputs is caught at the next one).
+        while engine.steps_taken() < steps {
+            // The engine advances to the next step that writes, checkpoints, may stop or
+            // polls for an interrupt; the state is read only there. Every step that writes
+            // output is checked first, so no output holds a non-finite value or a state
+            // past a ledger jump (NaN propagates, so a blow-up between outputs is caught at
+            // the next one).
+            let step = self.next_stop(engine.steps_taken(), poll);
             let check = self.schedule.writes_at(step);
-            let done = engine.step(check);
+            let done = engine.advance(step - engine.steps_taken(), check);
             let output_clock = Instant::now();
             if let Some(potential) = done.potential {
                 let sound = self.sound(&engine, potential, &p.first, step)?;
                 self.write_step(&engine, &mut p, &mut files, &bar, step, sound)?;
             }
-            if step % 64 == 0 {
+            if step.is_multiple_of(poll) {
                 bar.set_position(step);
             }
             p.output_seconds += output_clock.elapsed().as_secs_f64();
@@ -422,6 +427,20 @@ impl Job<'_> {
         }
         bar.finish_and_clear();
         self.finish(engine, &p, &mut files, started)
+    }
+
+    /// The first step after `now` at which the run reads its state: it writes output, it
+    /// checkpoints, it may stop (`--stop-after`, the end), or it is a multiple of `poll`,
+    /// where an interrupt is noticed and the progress shown.
+    fn next_stop(&self, now: u64, poll: u64) -> u64 {
+        let stops_at = |k: u64| {
+            k.is_multiple_of(poll)
+                || k == self.schedule.steps
+                || self.schedule.writes_at(k)
+                || self.schedule.checkpoint_at(k)
+                || self.opts.stop_after == Some(k)
+        };
+        (now + 1..).find(|&k| stops_at(k)).unwrap_or(now + 1)
     }
 
     /// The blow-up check of a step that writes output: a non-finite position, velocity

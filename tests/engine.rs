@@ -123,14 +123,15 @@ fn without_breaking_the_ledger_is_second_order() {
     );
 }
 
-/// The fused kernel gives the stage list's bits: at every step the same breaks and
-/// energies, every 25 steps and at the end the same positions, velocities, forces, bond
-/// list and broken bonds. Run on the canonical cross-check scenes, the restart scenes
+/// The fused kernel gives the stage list's bits: advanced by 1, 2, … 7 steps at a time
+/// (so that it folds stage 7 into the next step's pass within each call), it ends each
+/// call with the breaks, the energies, the positions, velocities, forces, bond list and
+/// broken bonds of the stage list stepped one step at a time. Run on the canonical cross-check scenes, the restart scenes
 /// (one of which has an over-stretched bond surviving step 1, which the next check must
 /// find again through the break watch) and the first 1000 steps of the default impact.
 #[test]
 fn the_fused_kernel_gives_the_stage_lists_bits() {
-    use hvi_dem::integrate::{Kernel, Setup};
+    use hvi_dem::integrate::{Kernel, Setup, Tally};
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut scenes: Vec<(String, Scene)> = [
         "block6",
@@ -181,17 +182,27 @@ fn the_fused_kernel_gives_the_stage_lists_bits() {
             )
         };
         let cutsq = scene.breaking.map_or(f64::INFINITY, |b| b.r_cut * b.r_cut);
-        for step in 1..=scene.steps() {
-            let (ta, tb) = (a.step(true), b.step(true));
-            assert_eq!(ta, tb, "{name}: step {step}");
-            if step % 25 == 0 || step == scene.steps() {
-                assert!(bits(&a) == bits(&b), "{name}: state differs at step {step}");
-            }
-            let s = a.state();
-            survived +=
-                usize::from(s.bonds.iter().any(|bd| {
+        // The fused engine advances by 1, 2, … 7 steps at a time, the stage list by one.
+        let (mut step, mut chunk) = (0, 0);
+        while step < scene.steps() {
+            chunk = chunk % 7 + 1;
+            let n = chunk.min(scene.steps() - step);
+            let mut ta = a.step(true);
+            let mut breaks = ta.breaks;
+            for k in 1..=n {
+                if k > 1 {
+                    ta = a.step(true);
+                    breaks += ta.breaks;
+                }
+                let s = a.state();
+                survived += usize::from(s.bonds.iter().any(|bd| {
                     (s.pos[bd.i as usize] - s.pos[bd.j as usize]).norm_squared() > cutsq
                 }));
+            }
+            step += n;
+            let tb = b.advance(n, true);
+            assert_eq!(Tally { breaks, ..ta }, tb, "{name}: steps to {step}");
+            assert!(bits(&a) == bits(&b), "{name}: state differs at step {step}");
         }
     }
     assert!(survived > 0, "no step had a surviving over-stretched bond");

@@ -31,9 +31,7 @@ pub fn measure_speed(scene: &Scene, steps: u64) -> Result<f64, Error> {
     let n = sys.len() as f64;
     let (mut engine, _) = Engine::new(sys, &scene.setup());
     let t0 = Instant::now();
-    for _ in 0..steps {
-        engine.step(false);
-    }
+    engine.advance(steps, false);
     Ok(n * steps as f64 / t0.elapsed().as_secs_f64().max(1e-9))
 }
 

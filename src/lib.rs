@@ -20,6 +20,7 @@
 //! Units are reduced (σ, ε, m, τ = σ·sqrt(m/ε)). Data flows one way:
 //! scene → build → state → step (repeat) → ledger / analysis → output.
 
+pub mod alloc;
 pub mod analysis;
 pub mod build;
 pub mod calibrate;

@@ -8,6 +8,7 @@ use std::sync::Arc;
 
 use clap::{Args, Parser, Subcommand};
 
+use hvi_dem::alloc::HugePages;
 use hvi_dem::compare;
 use hvi_dem::error::Error;
 use hvi_dem::io::deck as lammps;
@@ -15,6 +16,10 @@ use hvi_dem::io::native_deck::{native_deck, write_native_deck};
 use hvi_dem::run::{resume, run, run_folder, RunOptions, Summary};
 use hvi_dem::scene::{memory_estimate, Scene, DEFAULT_SCENE};
 use hvi_dem::stability::{effective_relative_speed, stability};
+
+/// Large blocks on huge pages: see [`hvi_dem::alloc`].
+#[global_allocator]
+static ALLOCATOR: HugePages = HugePages;
 
 /// Write `text` to stdout: the one path every command's output takes. A closed pipe
 /// (`hvi-dem check x | head -1`) ends the program quietly with exit code 0 — every

@@ -536,10 +536,20 @@ impl Engine {
         }
     }
 
-    /// The state, given up, in id order (`id[k] = k + 1`).
+    /// The state, given up, in id order (`id[k] = k + 1`). The neighbour list and the
+    /// break scratch are freed first and the move reuses the rebuilds' scratch, so giving
+    /// up the state takes no memory beyond the engine's.
     pub fn into_sys(self) -> System {
-        let mut sys = self.sys;
-        sys.sort_by_id();
+        let Engine {
+            mut sys,
+            nl,
+            scratch,
+            mut moving,
+            ..
+        } = self;
+        drop((nl, scratch));
+        let order = sys.slots_by_id();
+        sys.permute(&order, &mut moving);
         sys
     }
 

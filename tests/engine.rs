@@ -211,7 +211,7 @@ fn the_fused_kernel_gives_the_stage_lists_bits() {
 /// The storage order is a function of the positions and ids alone: the same state handed
 /// over with its particles in reversed and in shuffled slots integrates to the same bits,
 /// particle by particle (by id), as in id order; and a running engine keeps its particles
-/// in Morton order of the neighbour cells, which here differs from id order.
+/// in storage order (by neighbour cell, row-major), which here differs from id order.
 #[test]
 fn the_slot_order_given_does_not_change_a_bit() {
     use hvi_dem::system::{Scratch, System};

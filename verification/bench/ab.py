@@ -10,7 +10,7 @@ script stops: pass --allow-different for a change that is meant to. Both runs sh
 memory bus and the last-level cache, so the absolute times are those of a loaded machine;
 the ratios are the measurement.
 
-    python3 verification/bench/ab.py OLD_BINARY NEW_BINARY --size 1000000 --steps 300
+    python3 verification/bench/ab.py OLD_BINARY NEW_BINARY --size 1000000 --steps 300 --names OLD NEW
 
 It writes target/bench-ab/ab.md.
 """
@@ -60,6 +60,7 @@ def main():
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--rounds", type=int, default=2, help="rounds of two simultaneous pairs (cores swapped)")
     ap.add_argument("--allow-different", action="store_true", help="do not require identical final dumps")
+    ap.add_argument("--names", nargs=2, metavar=("A", "B"), help="what A and B are, for the report (e.g. commits)")
     ap.add_argument("--work", default=str(ROOT / "target/bench-ab"), help="scratch folder")
     a = ap.parse_args()
     if len(os.sched_getaffinity(0)) < 2:
@@ -77,7 +78,8 @@ def main():
     say = lambda s="": (print(s), report.append(s))
     say(f"## A/B at {tag}, {a.steps} steps ({time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())})")
     say()
-    say(f"A = `{a.a}`, B = `{a.b}`; each pair ran at once, one binary per core.")
+    name_a, name_b = a.names or (a.a, a.b)
+    say(f"A = {name_a} (`{a.a}`), B = {name_b} (`{a.b}`); each pair ran at once, one binary per core.")
     say()
     say("| pair | A loop s | B loop s | B/A | " + " | ".join(f"{s} B/A" for s in STAGES) + " |")
     say("|---|---|---|---|" + "---|" * len(STAGES))

@@ -21,6 +21,11 @@ fn huge_page() -> usize {
     2 << 20
 }
 
+/// `size` rounded up to whole huge pages: the length of a mapped block's mapping.
+fn rounded(size: usize) -> usize {
+    size.next_multiple_of(huge_page())
+}
+
 /// Whether a block of `layout` is mapped on its own.
 fn mapped(layout: Layout) -> bool {
     cfg!(target_os = "linux") && layout.size() >= huge_page() && layout.align() <= huge_page()
@@ -60,9 +65,12 @@ unsafe impl GlobalAlloc for HugePages {
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         // SAFETY: `realloc`'s contract makes this a valid layout.
         let new = unsafe { Layout::from_size_align_unchecked(new_size, layout.align()) };
-        if !mapped(layout) && !mapped(new) {
+        match (mapped(layout), mapped(new)) {
             // SAFETY: the caller's contract for `realloc` is passed on.
-            return unsafe { System.realloc(ptr, layout, new_size) };
+            (false, false) => return unsafe { System.realloc(ptr, layout, new_size) },
+            // The same whole huge pages hold the new size: the block stays where it is.
+            (true, true) if rounded(layout.size()) == rounded(new_size) => return ptr,
+            _ => {}
         }
         // SAFETY: a fresh block of `new`, the old one read within both sizes, then freed.
         unsafe {
@@ -80,8 +88,7 @@ unsafe impl GlobalAlloc for HugePages {
 /// to a huge page and advised to be backed by them; null when the system refuses.
 #[cfg(target_os = "linux")]
 fn map(size: usize) -> *mut u8 {
-    let huge = huge_page();
-    let len = size.next_multiple_of(huge);
+    let (huge, len) = (huge_page(), rounded(size));
     // Map one huge page more than needed, then trim to an aligned `len`.
     // SAFETY: a new anonymous mapping, owned here; only its own parts are unmapped.
     unsafe {
@@ -116,7 +123,7 @@ fn map(size: usize) -> *mut u8 {
 fn unmap(p: *mut u8, size: usize) {
     // SAFETY: `p` and the rounded size are exactly the mapping `map` returned.
     unsafe {
-        libc::munmap(p as *mut libc::c_void, size.next_multiple_of(huge_page()));
+        libc::munmap(p as *mut libc::c_void, rounded(size));
     }
 }
 
@@ -145,6 +152,7 @@ mod tests {
             (big, 2 * big),
             (big, 100),
             (big + 1, big),
+            (big, big + 1000),
         ] {
             let layout = Layout::from_size_align(from, 8).unwrap();
             // SAFETY: non-zero layouts; each block is used within its size and freed once.
@@ -160,6 +168,9 @@ mod tests {
                 assert!((0..from.min(to)).all(|k| *q.add(k) == (k % 251) as u8));
                 if mapped(Layout::from_size_align(to, 8).unwrap()) {
                     assert_eq!(q as usize % huge_page(), 0, "a mapped block is aligned");
+                    if mapped(layout) && rounded(from) == rounded(to) {
+                        assert_eq!(q, p, "a block that fits its pages stays put");
+                    }
                 }
                 HugePages.dealloc(q, Layout::from_size_align(to, 8).unwrap());
             }

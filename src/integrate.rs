@@ -245,15 +245,15 @@ impl Engine {
     /// the breaks are those of all the steps. The same bits as `steps` calls of
     /// [`Engine::step`]; no step, no energies.
     pub fn advance(&mut self, steps: u64, tally: bool) -> Tally {
+        if steps == 0 {
+            return Tally {
+                breaks: 0,
+                potential: None,
+            };
+        }
         let mut breaks = 0;
         for _ in 1..steps {
             breaks += self.one_step(false, false).breaks;
-        }
-        if steps == 0 {
-            return Tally {
-                breaks,
-                potential: None,
-            };
         }
         let done = self.one_step(tally, true);
         Tally {
@@ -548,8 +548,7 @@ impl Engine {
             ..
         } = self;
         drop((nl, scratch));
-        let order = sys.slots_by_id();
-        sys.permute(&order, &mut moving);
+        sys.sort_by_id(&mut moving);
         sys
     }
 

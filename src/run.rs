@@ -115,6 +115,7 @@ impl Counts {
 /// Run `scene` to its end, writing into `out`. Every input problem is reported before
 /// anything is written.
 pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Error> {
+    stops_later(opts.stop_after, 0)?;
     let sys = scene.build()?;
     let stab = stability(
         &scene.material,
@@ -193,6 +194,7 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
     let started = Instant::now();
     let (staging, out) = locate(dir)?;
     let (path, mut ck) = checkpoint::latest(&staging)?;
+    stops_later(opts.stop_after, ck.step)?;
     tidy(&staging, &path)?;
     let shown = path.display().to_string();
     let scene = Scene::from_toml(&ck.scene, &shown)?;
@@ -227,6 +229,17 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
         opts,
     };
     job.drive(engine, progress, files, started)
+}
+
+/// Refuse a `--stop-after` at or before `now`, the step the run starts from: no step
+/// after it would ever match, and the run would go on to the end unasked.
+fn stops_later(stop_after: Option<u64>, now: u64) -> Result<(), Error> {
+    match stop_after {
+        Some(n) if n <= now => Err(Error::Input(format!(
+            "--stop-after {n}: the run starts from step {now}; give a later step"
+        ))),
+        _ => Ok(()),
+    }
 }
 
 /// Before resuming from checkpoint `path` of `staging`: remove the temporaries a killed
@@ -440,7 +453,9 @@ impl Job<'_> {
                 || self.schedule.checkpoint_at(k)
                 || self.opts.stop_after == Some(k)
         };
-        (now + 1..).find(|&k| stops_at(k)).unwrap_or(now + 1)
+        (now + 1..)
+            .find(|&k| stops_at(k))
+            .expect("a multiple of poll always comes")
     }
 
     /// The blow-up check of a step that writes output: a non-finite position, velocity

@@ -138,10 +138,10 @@ impl System {
         std::mem::swap(&mut self.bonds, moved);
     }
 
-    /// Put the slots in id order, `id[k] = k + 1`.
-    pub fn sort_by_id(&mut self) {
+    /// Put the slots in id order, `id[k] = k + 1`, moving through `scratch`.
+    pub fn sort_by_id(&mut self, scratch: &mut Scratch) {
         let order = self.slots_by_id();
-        self.permute(&order, &mut Scratch::default());
+        self.permute(&order, scratch);
     }
 }
 

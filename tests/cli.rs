@@ -113,6 +113,28 @@ fn run_stop_after_and_resume_into_a_closed_pipe_finish_their_folders() {
     let staging = dir.join("legs.partial");
     assert_eq!(summary(&staging)["complete"], false);
     assert_eq!(summary(&staging)["steps_done"], 50);
+    // A --stop-after at or before the step the run starts from could never match: it is
+    // refused, in one line with exit code 2, before anything is written.
+    for (args, from) in [
+        (vec!["resume", "legs", "--stop-after", "50"], 50),
+        (vec!["resume", "legs", "--stop-after", "3"], 50),
+        (
+            vec!["run", "tiny.toml", "--out", "none", "--stop-after", "0"],
+            0,
+        ),
+    ] {
+        let (code, err) = into_closed_pipe(&dir, &args);
+        assert_eq!(code, Some(2), "hvi-dem {args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(
+            err.contains(&format!(
+                "the run starts from step {from}; give a later step"
+            )),
+            "{err}"
+        );
+    }
+    assert!(!dir.join("none").exists() && !dir.join("none.partial").exists());
+    assert_eq!(summary(&staging)["steps_done"], 50);
     quiet(&dir, &["resume", "legs"]);
     assert!(!staging.exists());
     assert_eq!(summary(&dir.join("legs"))["complete"], true);

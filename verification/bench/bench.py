@@ -126,7 +126,7 @@ def main():
     ap.add_argument("--sizes", type=int, nargs="+", default=[25000, 100000], help="sizes run against LAMMPS")
     ap.add_argument("--scale-sizes", type=int, nargs="+", default=[10000, 30000, 100000, 300000, 1000000])
     ap.add_argument("--repeats", type=int, default=3, help="runs of each code per size (alternating)")
-    ap.add_argument("--scale-repeats", type=int, default=2, help="rounds of each pair of neighbouring scaling sizes")
+    ap.add_argument("--scale-repeats", type=int, default=1, help="sweeps up and back down the scaling sizes")
     ap.add_argument("--steps", type=int, default=1500)
     ap.add_argument("--quick", action="store_true", help="10k vs LAMMPS twice, scaling 10k–100k")
     ap.add_argument("--bin", default=str(ROOT / "target/release/hvi-dem"), help="hvi-dem binary")
@@ -176,47 +176,68 @@ def main():
     say()
     say("## hvi-dem cost against size (single-threaded)")
     say()
-    say(f"Neighbouring sizes are run in turn, {a.scale_repeats} rounds of (smaller, larger), so that each")
-    say("time ratio compares runs made a minute apart.")
+    largest = max(a.scale_sizes)
+    say("Each measurement runs a size's scene back to back as many times as it takes to match the")
+    say(f"particle-steps of one run at the largest size ({largest // 1000}k), so that every measurement lasts about")
+    say("as long and sees the machine's load for as long. The sizes are measured in a sweep up and")
+    say(f"back down, {a.scale_repeats} time(s), so each neighbouring pair is measured twice per sweep, minutes apart.")
     say()
-    say("| sizes | particles | median time ratio (min–max) | local exponent |")
-    say("|---|---|---|---|")
     runs = {}
 
-    def hv_run(target):
+    def measure(target):
+        """One measurement at `target`: loop seconds per run, summed over the repeats and
+        divided by them; appended to runs[target]."""
         tag, text = scene_text(target, a.steps)
         d = work / tag
         d.mkdir(exist_ok=True)
         (d / "scene.toml").write_text(text)
-        _, rss, _ = run_child([a.bin, "run", "scene.toml", "--out", "run", "--force"], d)
-        s = json.loads((d / "run/summary.json").read_text())
-        runs.setdefault(target, []).append((s["loop_seconds"], rss, s))
-        return s["loop_seconds"], s["particles"]
+        reps = max(1, round(largest / target))
+        loop, rss = 0.0, 0
+        for _ in range(reps):
+            _, r, _ = run_child([a.bin, "run", "scene.toml", "--out", "run", "--force"], d)
+            s = json.loads((d / "run/summary.json").read_text())
+            loop, rss = loop + s["loop_seconds"], max(rss, r)
+        runs.setdefault(target, []).append((loop / reps, rss, s, reps))
+        return loop / reps
 
+    sweep = list(a.scale_sizes) + list(reversed(a.scale_sizes))
+    order = [t for _ in range(a.scale_repeats) for t in sweep]
+    times = [measure(t) for t in order]
+    say("| sizes | particles | adjacent measurements | median time ratio (min–max) | local exponent |")
+    say("|---|---|---|---|---|")
+    n_of = lambda t: runs[t][0][2]["particles"]
     log_ratio = 0.0
     for lo, hi in zip(a.scale_sizes, a.scale_sizes[1:]):
-        ratios = []
-        for _ in range(a.scale_repeats):
-            (t_lo, n_lo), (t_hi, n_hi) = hv_run(lo), hv_run(hi)
-            ratios.append(t_hi / t_lo)
+        ratios = [
+            (t1 / t0 if (s0, s1) == (lo, hi) else t0 / t1)
+            for (s0, t0), (s1, t1) in zip(zip(order, times), zip(order[1:], times[1:]))
+            if {s0, s1} == {lo, hi}
+        ]
         r = statistics.median(ratios)
         log_ratio += math.log(r)
-        say(f"| {scene_text(lo, a.steps)[0]} → {scene_text(hi, a.steps)[0]} | {n_lo} → {n_hi} | {r:.3f} ({min(ratios):.3f}–{max(ratios):.3f}) | {math.log(r) / math.log(n_hi / n_lo):.3f} |")
+        say(f"| {scene_text(lo, a.steps)[0]} → {scene_text(hi, a.steps)[0]} | {n_of(lo)} → {n_of(hi)} | {len(ratios)} | {r:.3f} ({min(ratios):.3f}–{max(ratios):.3f}) | {math.log(r) / math.log(n_of(hi) / n_of(lo)):.3f} |")
     say()
-    say("| particles | loop seconds, fastest (slowest) | atom-steps/s | peak RSS | neighbour builds |")
-    say("|---|---|---|---|---|")
+    say("| particles | runs per measurement | loop seconds per run: median, fastest–slowest measurement | atom-steps/s (median) | peak RSS | neighbour builds |")
+    say("|---|---|---|---|---|---|")
     for target in a.scale_sizes:
-        loop, _, s = min(runs[target], key=lambda r: r[0])
-        slowest = max(r[0] for r in runs[target])
-        splits[scene_text(target, a.steps)[0]] = s["stage_seconds"] | {"output": s["output_seconds"], "total": loop}
-        say(f"| {s['particles']} | {loop:.2f} ({slowest:.2f}) | {s['particles'] * s['steps_done'] / loop:.3e} | {max(r[1] for r in runs[target]) / 1e6:.1f} MB | {s['neighbor_builds']} |")
-    pts = [(min(runs[t], key=lambda r: r[0])[2]["particles"], min(r[0] for r in runs[t])) for t in a.scale_sizes]
-    xs, ys = [math.log(p[0]) for p in pts], [math.log(p[1]) for p in pts]
-    mx, my = statistics.mean(xs), statistics.mean(ys)
-    slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+        m = runs[target]
+        loops = [r[0] for r in m]
+        loop = statistics.median(loops)
+        s = min(m, key=lambda r: r[0])[2]
+        splits[scene_text(target, a.steps)[0]] = s["stage_seconds"] | {"output": s["output_seconds"], "total": s["loop_seconds"]}
+        say(f"| {s['particles']} | {m[0][3]} | {loop:.3f}, {min(loops):.3f}–{max(loops):.3f} | {s['particles'] * s['steps_done'] / loop:.3e} | {max(r[1] for r in m) / 1e6:.1f} MB | {s['neighbor_builds']} |")
+
+    def fit(pick):
+        """Least-squares slope of log time on log N, one time per size chosen by `pick`."""
+        pts = [(math.log(n_of(t)), math.log(pick([r[0] for r in runs[t]]))) for t in a.scale_sizes]
+        mx, my = statistics.mean(p[0] for p in pts), statistics.mean(p[1] for p in pts)
+        return sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
+
+    lo_n, hi_n = n_of(a.scale_sizes[0]), n_of(a.scale_sizes[-1])
     say()
-    say(f"cost exponent, {pts[0][0]}–{pts[-1][0]} particles: {slope:.3f} (least squares of log time on log N,")
-    say(f"fastest run of each size; the machine's load only adds time); {log_ratio / math.log(pts[-1][0] / pts[0][0]):.3f} from the chained median ratios")
+    say(f"cost exponent, {lo_n}–{hi_n} particles: {log_ratio / math.log(hi_n / lo_n):.3f} from the chained median ratios of")
+    say(f"adjacent measurements; {fit(statistics.median):.3f} fitted (least squares of log time on log N) to the median")
+    say(f"measurement of each size, {fit(min):.3f} to the fastest")
     say()
     say("## hvi-dem per-stage split (share of the loop time)")
     say()

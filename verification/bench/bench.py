@@ -3,11 +3,13 @@
 
 Generates the impact scene at the requested sizes (κ = 100, r_cut = 1.5, impact speed 20,
 dt = 0.001, 1500 steps through the impact), writes its LAMMPS deck with `hvi-dem deck`, and
-runs `hvi-dem run` (single-threaded) and `lmp` (serial) alternately, several times each, in
-one invocation. Reports per size: the time ratio hvi-dem/LAMMPS of each adjacent pair of
-runs (median and spread), atom-steps/s, steps/s, peak resident memory per particle, and the
+runs `lmp` (serial) and `hvi-dem run` (single-threaded) alternately, in one invocation:
+each LAMMPS run followed by as many hvi-dem runs as last about as long. Reports per size:
+the time ratio hvi-dem/LAMMPS of each such pair (median and spread), atom-steps/s, steps/s, peak resident memory per particle, and the
 bonds each code broke (the comparison is of equal work only if those agree). Then the cost
-exponent of hvi-dem alone from --scale-sizes, and hvi-dem's per-stage split.
+exponent of hvi-dem alone from --scale-sizes, each size measured over as many back-to-back
+runs as match the particle-steps of one run at the largest size (so every measurement lasts
+about as long), and hvi-dem's per-stage split.
 
     python3 verification/bench/bench.py                  # 25k and 100k vs LAMMPS, scaling to 1M
     python3 verification/bench/bench.py --quick          # 10k vs LAMMPS, scaling to 100k
@@ -144,8 +146,11 @@ def main():
 
     say(f"## hvi-dem vs LAMMPS serial, impact deck, {a.steps} steps ({time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())})")
     say()
-    say("| particles | run pairs | time ratio hvi/LAMMPS median (min–max) | hvi-dem atom-steps/s | LAMMPS atom-steps/s | hvi-dem steps/s | LAMMPS steps/s | peak RSS/particle hvi-dem | LAMMPS | memory ratio | bonds broken hvi-dem / LAMMPS |")
-    say("|---|---|---|---|---|---|---|---|---|---|---|")
+    say("Each pair is one LAMMPS run and, right after it, as many hvi-dem runs back to back as last about as")
+    say("long (set by a first hvi-dem run); the pair's ratio is hvi-dem's loop time per run over LAMMPS's.")
+    say()
+    say("| particles | run pairs | hvi-dem runs per pair | time ratio hvi/LAMMPS median (min–max) | hvi-dem atom-steps/s | LAMMPS atom-steps/s | hvi-dem steps/s | LAMMPS steps/s | peak RSS/particle hvi-dem | LAMMPS | memory ratio | bonds broken hvi-dem / LAMMPS |")
+    say("|---|---|---|---|---|---|---|---|---|---|---|---|")
     splits = {}
     for target in a.sizes:
         tag, text = scene_text(target, a.steps)
@@ -154,22 +159,30 @@ def main():
         (d / "scene.toml").write_text(text)
         subprocess.run([a.bin, "deck", "scene.toml", "--out", "deck"], cwd=d, check=True, stdout=subprocess.DEVNULL)
         hv, lm = [], []
-        for k in range(a.repeats):
+
+        def hv_run():
             _, rss, _ = run_child([a.bin, "run", "scene.toml", "--out", "run", "--force"], d)
             s = json.loads((d / "run/summary.json").read_text())
-            hv.append((s["loop_seconds"], rss, s["particles"], s["bonds_broken"]))
             splits[tag] = s["stage_seconds"] | {"output": s["output_seconds"], "total": s["loop_seconds"]}
+            return s["loop_seconds"], rss, s["particles"], s["bonds_broken"]
+
+        # A first run sets how many runs of hvi-dem last as long as one of LAMMPS.
+        calibration = hv_run()[0]
+        for _ in range(a.repeats):
             _, rss, log = run_child([lmp, "-in", "in.lammps", "-log", "log.lammps"], d / "deck", lenv)
             loop, natoms, breaks = lammps_stats(log)
             lm.append((loop, rss, natoms, breaks))
+            reps = max(1, round(loop / calibration))
+            h = [hv_run() for _ in range(reps)]
+            hv.append((sum(r[0] for r in h) / reps, max(r[1] for r in h), h[0][2], {r[3] for r in h}, reps))
         n = hv[0][2]
         assert lm[0][2] == n, "LAMMPS read a different number of atoms"
         ratios = [h[0] / l[0] for h, l in zip(hv, lm)]
         th, tl = statistics.median(h[0] for h in hv), statistics.median(l[0] for l in lm)
         mh, ml = max(h[1] for h in hv), max(l[1] for l in lm)
-        bh, bl = sorted({h[3] for h in hv}), sorted({l[3] for l in lm})
+        bh, bl = sorted(set().union(*(h[3] for h in hv))), sorted({l[3] for l in lm})
         say(
-            f"| {n} | {a.repeats} | {statistics.median(ratios):.3f} ({min(ratios):.3f}–{max(ratios):.3f}) | "
+            f"| {n} | {a.repeats} | {min(h[4] for h in hv)}–{max(h[4] for h in hv)} | {statistics.median(ratios):.3f} ({min(ratios):.3f}–{max(ratios):.3f}) | "
             f"{n * a.steps / th:.3e} | {n * a.steps / tl:.3e} | {a.steps / th:.0f} | {a.steps / tl:.0f} | "
             f"{mh / n:.0f} B | {ml / n:.0f} B | {mh / ml:.2f} | {bh} / {bl} |"
         )

@@ -136,6 +136,8 @@ def main():
     a = ap.parse_args()
     if a.quick:
         a.sizes, a.scale_sizes, a.repeats, a.scale_repeats = [10000], [10000, 30000, 100000], 2, 1
+    if len(set(a.scale_sizes)) < 2 or a.scale_repeats < 1 or a.repeats < 1:
+        sys.exit("bench: --scale-sizes needs two different sizes, --scale-repeats and --repeats at least 1")
     if a.bin == str(ROOT / "target/release/hvi-dem"):
         subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
     lmp, lenv = find_lmp()

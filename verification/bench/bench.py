@@ -154,28 +154,38 @@ def main():
     say("| particles | run pairs | hvi-dem runs per pair | time ratio hvi/LAMMPS median (min–max) | hvi-dem atom-steps/s | LAMMPS atom-steps/s | hvi-dem steps/s | LAMMPS steps/s | peak RSS/particle hvi-dem | LAMMPS | memory ratio | bonds broken hvi-dem / LAMMPS |")
     say("|---|---|---|---|---|---|---|---|---|---|---|---|")
     splits = {}
-    for target in a.sizes:
+
+    def scene_dir(target):
+        """The folder of the scene at `target`, with its scene.toml written; and its tag."""
         tag, text = scene_text(target, a.steps)
         d = work / tag
         d.mkdir(exist_ok=True)
         (d / "scene.toml").write_text(text)
+        return tag, d
+
+    def hv_run(d):
+        """One `hvi-dem run` of the scene in `d`: its summary and peak RSS."""
+        _, rss, _ = run_child([a.bin, "run", "scene.toml", "--out", "run", "--force"], d)
+        return json.loads((d / "run/summary.json").read_text()), rss
+
+    for target in a.sizes:
+        tag, d = scene_dir(target)
         subprocess.run([a.bin, "deck", "scene.toml", "--out", "deck"], cwd=d, check=True, stdout=subprocess.DEVNULL)
         hv, lm = [], []
 
-        def hv_run():
-            _, rss, _ = run_child([a.bin, "run", "scene.toml", "--out", "run", "--force"], d)
-            s = json.loads((d / "run/summary.json").read_text())
+        def paired_run():
+            s, rss = hv_run(d)
             splits[tag] = s["stage_seconds"] | {"output": s["output_seconds"], "total": s["loop_seconds"]}
             return s["loop_seconds"], rss, s["particles"], s["bonds_broken"]
 
         # A first run sets how many runs of hvi-dem last as long as one of LAMMPS.
-        calibration = hv_run()[0]
+        calibration = paired_run()[0]
         for _ in range(a.repeats):
             _, rss, log = run_child([lmp, "-in", "in.lammps", "-log", "log.lammps"], d / "deck", lenv)
             loop, natoms, breaks = lammps_stats(log)
             lm.append((loop, rss, natoms, breaks))
             reps = max(1, round(loop / calibration))
-            h = [hv_run() for _ in range(reps)]
+            h = [paired_run() for _ in range(reps)]
             hv.append((sum(r[0] for r in h) / reps, max(r[1] for r in h), h[0][2], {r[3] for r in h}, reps))
         n = hv[0][2]
         assert lm[0][2] == n, "LAMMPS read a different number of atoms"
@@ -202,15 +212,11 @@ def main():
     def measure(target):
         """One measurement at `target`: loop seconds per run, summed over the repeats and
         divided by them; appended to runs[target]."""
-        tag, text = scene_text(target, a.steps)
-        d = work / tag
-        d.mkdir(exist_ok=True)
-        (d / "scene.toml").write_text(text)
+        _, d = scene_dir(target)
         reps = max(1, round(largest / target))
         loop, rss = 0.0, 0
         for _ in range(reps):
-            _, r, _ = run_child([a.bin, "run", "scene.toml", "--out", "run", "--force"], d)
-            s = json.loads((d / "run/summary.json").read_text())
+            s, r = hv_run(d)
             loop, rss = loop + s["loop_seconds"], max(rss, r)
         runs.setdefault(target, []).append((loop / reps, rss, s, reps))
         return loop / reps

@@ -18,6 +18,8 @@ import statistics
 import sys
 from pathlib import Path
 
+from bench import STAGES  # the stages of bench.py's tables, in their order
+
 ROOT = Path(__file__).resolve().parents[2]
 PATTERN = re.compile(
     r"cost exponent, (\d+)–(\d+) particles: ([0-9.]+) from the chained median ratios of\s+"
@@ -27,7 +29,6 @@ PATTERN = re.compile(
 ESTIMATORS = ["chained median ratios", "fit to the median measurements", "fit to the fastest measurements"]
 # bench.py's "Where the cost grows" table: a row per size, ns per particle-step by stage.
 STAGE_TABLE = re.compile(r"## Where the cost grows.*?\n((?:\| \d+ \|[^\n]*\n)+)", re.S)
-STAGES = ["integrate", "neighbor", "contact", "bonds", "breaking"]
 
 
 def mean_se(values, digits=3):
@@ -63,7 +64,7 @@ def main():
         # Per stage, from the smallest and the largest size of each run: its exponent and the
         # ns per particle-step it adds.
         row = lambda line: [float(c) for c in line.strip("|").split("|")[: len(STAGES) + 2]]
-        ends = [(row(m.group(1).splitlines()[0]), row(m.group(1).splitlines()[-1])) for _, m in staged]
+        ends = [(row(rows[0]), row(rows[-1])) for rows in (m.group(1).splitlines() for _, m in staged)]
         lines += ["", f"## Each stage over the {len(staged)} runs with a per-stage table ({', '.join(n for n, _ in staged)})", ""]
         lines.append("| | " + " | ".join(STAGES) + " | whole |")
         lines.append("|---|" + "---|" * (len(STAGES) + 1))

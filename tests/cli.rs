@@ -3,9 +3,12 @@
 //! written all its files first; a stdout that fails otherwise (`> /dev/full`) ends it
 //! with a one-line error and exit code 1.
 
+mod scratch;
+
+use scratch::Scratch;
 use std::ffi::OsStr;
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 
 const BIN: &str = env!("CARGO_BIN_EXE_hvi-dem");
@@ -33,10 +36,8 @@ velocity = [0.0, 0.0, -4.0]
 "#;
 
 /// A fresh scratch folder holding the scene `tiny.toml`.
-fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hvi-cli-{tag}-{}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
+fn scratch(tag: &str) -> Scratch {
+    let d = Scratch::folder(&format!("cli-{tag}"));
     fs::write(d.join("tiny.toml"), TINY).unwrap();
     d
 }

@@ -4,7 +4,9 @@
 //! `all` rule, f32 declared f64, dt 1 % off) fail at the earliest level that sees them;
 //! bad port folders are refused with exit code 2 and no report written.
 
-use std::path::{Path, PathBuf};
+mod scratch;
+
+use std::path::Path;
 use std::process::Command;
 use std::sync::OnceLock;
 
@@ -12,18 +14,17 @@ use hvi_dem::conformance::check::{check, CheckSpec, Report};
 use hvi_dem::conformance::levels::BoundSpec;
 use hvi_dem::conformance::port::{port, run, write_output, Perturbation};
 use hvi_dem::conformance::{cases, read_scene, read_suite, suite, Precision, Variant};
+use scratch::Scratch;
 
 const BIN: &str = env!("CARGO_BIN_EXE_hvi-dem");
 
-fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hvi-conformance-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+fn scratch(tag: &str) -> Scratch {
+    Scratch::unmade(&format!("conformance-{tag}"))
 }
 
 /// The quick suite, written once for every test.
 fn quick_suite() -> &'static Path {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    static DIR: OnceLock<Scratch> = OnceLock::new();
     DIR.get_or_init(|| {
         let d = scratch("quick");
         suite::write(&d, &cases::quick(), true).unwrap();
@@ -33,7 +34,7 @@ fn quick_suite() -> &'static Path {
 
 /// A suite of the named quick cases only; an ensemble case cut to 4 members of 1000
 /// steps, to keep the test quick.
-fn some_cases(tag: &str, names: &[&str]) -> PathBuf {
+fn some_cases(tag: &str, names: &[&str]) -> Scratch {
     let d = scratch(tag);
     let list: Vec<_> = cases::quick()
         .into_iter()

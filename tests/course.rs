@@ -6,7 +6,9 @@
 #[path = "../examples/course/lab.rs"]
 #[allow(dead_code)]
 mod lab;
+mod scratch;
 
+use scratch::Scratch;
 use std::collections::BTreeMap;
 
 const TAG: &str = "<!--ans:";
@@ -77,7 +79,7 @@ fn every_answer_in_the_course_is_what_the_code_computes() {
         (0..lab::CHAPTERS).collect::<Vec<_>>(),
         "one file per chapter"
     );
-    let scratch = std::env::temp_dir().join(format!("hvi-dem-course-test-{}", std::process::id()));
+    let scratch = Scratch::unmade("course");
     let mut failures = vec![];
     for (n, name, text) in &chapters {
         let figure = format!("figures/ch{n:02}.png");
@@ -105,6 +107,5 @@ fn every_answer_in_the_course_is_what_the_code_computes() {
             }
         }
     }
-    std::fs::remove_dir_all(&scratch).ok();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

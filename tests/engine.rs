@@ -1,11 +1,12 @@
 //! End-to-end properties of the engine: determinism, momentum, the ledger.
 
-use std::path::PathBuf;
+mod scratch;
 
 use hvi_dem::integrate::Engine;
 use hvi_dem::ledger::Ledger;
 use hvi_dem::run::{run, RunOptions};
 use hvi_dem::scene::Scene;
+use scratch::Scratch;
 
 /// A small sphere-on-plate impact with breaking: 1.2k particles, 600 steps.
 fn small_impact() -> Scene {
@@ -38,10 +39,8 @@ temperature = 0.001
     .unwrap()
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("hvi-dem-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+fn scratch(name: &str) -> Scratch {
+    Scratch::unmade(&format!("engine-{name}"))
 }
 
 #[test]

@@ -3,6 +3,8 @@
 //! files, and must answer each with a value or an error, never a panic. Case counts are fixed so the whole file
 //! runs in seconds; `PROPTEST_CASES` raises them for a longer campaign.
 
+mod scratch;
+
 use std::io::Cursor;
 
 use nalgebra::Vector3;
@@ -15,6 +17,7 @@ use hvi_dem::io::dump::{read_frames, write_frame};
 use hvi_dem::io::lammps_data::{parse_data, read_data};
 use hvi_dem::scene::Scene;
 use hvi_dem::system::System;
+use scratch::Scratch;
 
 fn config(cases: u32) -> ProptestConfig {
     ProptestConfig {
@@ -195,14 +198,13 @@ proptest! {
 
     #[test]
     fn scene_files_of_arbitrary_bytes_are_refused_or_loaded(bytes in prop::collection::vec(any::<u8>(), 0..512)) {
-        let p = std::env::temp_dir().join(format!("hvi-fuzz-{}.toml", std::process::id()));
+        let p = Scratch::unmade("fuzz-scene");
         std::fs::write(&p, &bytes).unwrap();
         let r = Scene::load(&p);
         if std::str::from_utf8(&bytes).is_err() {
             let e = r.unwrap_err().to_string();
             prop_assert!(e.contains("not UTF-8 text"), "{}", e);
         }
-        std::fs::remove_file(&p).unwrap();
     }
 
     #[test]
@@ -335,9 +337,7 @@ fn checkpoint_bytes() -> Vec<u8> {
     static BYTES: OnceLock<Vec<u8>> = OnceLock::new();
     BYTES
         .get_or_init(|| {
-            let dir = std::env::temp_dir().join(format!("hvi-fuzz-ck-{}", std::process::id()));
-            let _ = std::fs::remove_dir_all(&dir);
-            std::fs::create_dir_all(&dir).unwrap();
+            let dir = Scratch::folder("fuzz-ck");
             let scene = Scene::load(
                 &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
                     .join("tests/scenes/good/small_impact.toml"),
@@ -350,9 +350,7 @@ fn checkpoint_bytes() -> Vec<u8> {
             };
             hvi_dem::run::run(&scene, &out, &opts).unwrap();
             let staging = dir.join("run.partial");
-            let b = std::fs::read(hvi_dem::checkpoint::path(&staging, 120)).unwrap();
-            std::fs::remove_dir_all(&dir).unwrap();
-            b
+            std::fs::read(hvi_dem::checkpoint::path(&staging, 120)).unwrap()
         })
         .clone()
 }
@@ -361,8 +359,8 @@ fn checkpoint_bytes() -> Vec<u8> {
 const DATA: &str = "hvi-dem data\n\n2 atoms\n1 atom types\n1 bonds\n1 bond types\n\n-5 5 xlo xhi\n-5 5 ylo yhi\n-5 5 zlo zhi\n\nMasses\n\n1 1\n\nAtoms # bond\n\n1 1 1 0.25 0 0\n2 1 1 1.5 0 0\n\nVelocities\n\n1 0.5 0 0\n2 -0.5 0 1e-3\n\nBonds\n\n1 1 1 2\n";
 
 /// `bytes` in a file of this process named after `tag` (each test its own file).
-fn temp_file(tag: &str, bytes: &[u8]) -> std::path::PathBuf {
-    let p = std::env::temp_dir().join(format!("hvi-fuzz-{tag}-{}.data", std::process::id()));
+fn temp_file(tag: &str, bytes: &[u8]) -> Scratch {
+    let p = Scratch::unmade(&format!("fuzz-{tag}"));
     std::fs::write(&p, bytes).unwrap();
     p
 }

@@ -4,9 +4,11 @@
 
 #[allow(dead_code)]
 mod common;
+mod scratch;
 
+use scratch::Scratch;
 use std::collections::{BTreeSet, HashMap};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use common::{read_local_bonds, run_in, Mode};
 use hvi_dem::io::deck::DeckOptions;
@@ -32,8 +34,8 @@ fn scene(bodies: &str, material: &str) -> Scene {
     Scene::from_toml(&text, "native test scene").unwrap()
 }
 
-fn dir(name: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("hvi-native-{name}-{}", std::process::id()))
+fn dir(name: &str) -> Scratch {
+    Scratch::unmade(&format!("native-{name}"))
 }
 
 /// Run the native deck of `scene` for 0 steps in `dir`: every atom and bond at step 0.

@@ -3,12 +3,15 @@
 //! line (`# expect: TEXT`), as a one-line error with exit code 2, no panic and no output
 //! folder.
 
+mod scratch;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use hvi_dem::run::{run, RunOptions};
 use hvi_dem::scene::Scene;
+use scratch::Scratch;
 
 const BIN: &str = env!("CARGO_BIN_EXE_hvi-dem");
 
@@ -66,11 +69,8 @@ fn matches(msg: &str, p: &Path, expect: &str, line: Option<usize>) -> bool {
         || line.is_some_and(|l| msg == format!("{origin}:{l}: {expect}"))
 }
 
-fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hvi-corpus-{}-{tag}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
+fn scratch(tag: &str) -> Scratch {
+    Scratch::folder(&format!("corpus-{tag}"))
 }
 
 fn partial(out: &Path) -> PathBuf {

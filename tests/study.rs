@@ -1,12 +1,15 @@
 //! The study's pipeline end to end on small impacts: physical units, run-folder analysis,
 //! sweeps (and their resumption).
 
+mod scratch;
+
 use std::path::PathBuf;
 
 use hvi_dem::analysis::{analyze, read_run};
 use hvi_dem::run::{run, RunOptions};
 use hvi_dem::scene::Scene;
 use hvi_dem::sweep::{sweep, SweepSpec};
+use scratch::Scratch;
 
 const SMALL: &str = r#"
 name = "small"
@@ -29,10 +32,8 @@ velocity_km_s = [0.0, 0.0, -6.5]
 temperature = 0.0001
 "#;
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hvi-dem-study-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::unmade(&format!("study-{name}"))
 }
 
 fn quiet() -> RunOptions {

@@ -4,8 +4,11 @@
 //! one; a grid above the atom-step bound needs `--large`; seeds give ensemble tables
 //! whose statistics follow from the per-run table.
 
+mod scratch;
+
+use scratch::Scratch;
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_hvi-dem");
@@ -30,10 +33,8 @@ velocity = [0.0, 0.0, -4.0]
 temperature = 0.001
 "#;
 
-fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hvi-sweep-input-{tag}-{}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
+fn scratch(tag: &str) -> Scratch {
+    let d = Scratch::folder(&format!("sweep-input-{tag}"));
     fs::write(d.join("tiny.toml"), TINY).unwrap();
     d
 }

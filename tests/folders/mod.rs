@@ -6,6 +6,10 @@ use std::path::{Path, PathBuf};
 use hvi_dem::run::{run, RunOptions, Summary};
 use hvi_dem::scene::Scene;
 
+#[path = "../scratch/mod.rs"]
+mod scratch;
+pub use scratch::Scratch;
+
 /// The binary under test.
 pub const BIN: &str = env!("CARGO_BIN_EXE_hvi-dem");
 
@@ -21,11 +25,8 @@ pub fn scene(name: &str) -> Scene {
 }
 
 /// A fresh, empty scratch folder for one test.
-pub fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hvi-{tag}-{}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
+pub fn scratch(tag: &str) -> Scratch {
+    Scratch::folder(tag)
 }
 
 /// `DIR.partial` of run folder `DIR`.

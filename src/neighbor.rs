@@ -11,9 +11,12 @@
 //! then y, then z, LAMMPS's bin order), and the particles of one cell by id. Particles that
 //! interact then sit close together in memory, and every loop over them reads a few
 //! sequential streams (its own cell, the next row, the next plane), which the processor
-//! prefetches at any size. The order is a function of
-//! the positions at the build and the ids only, never of the order before, so a run resumed
-//! from those positions sorts its particles exactly as the uninterrupted run did.
+//! prefetches at any size. (Taking the axes by their number of cells instead, the one with
+//! the most slowest, so that a plane holds as few particles as the box allows, measured
+//! 17 % slower on the 10⁶-particle benchmark impact: verification/bench/README.md.) The
+//! order is a function of the positions at the build and the ids only, never of the order
+//! before, so a run resumed from those positions sorts its particles exactly as the
+//! uninterrupted run did.
 
 use nalgebra::Vector3;
 

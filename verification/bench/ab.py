@@ -26,9 +26,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench import ROOT, scene  # noqa: E402
-
-STAGES = ["integrate", "neighbor", "contact", "bonds", "breaking"]
+from bench import ROOT, STAGES, scene  # noqa: E402
 
 
 def start(binary, scene_file, out, core):

@@ -228,7 +228,9 @@ impl Checkpoint<'_> {
         Ok(ck)
     }
 
-    /// The arrays agree in length and every bond names a particle that exists.
+    /// The arrays agree in length, every bond names a particle that exists, and no intact
+    /// bond joins a particle to itself or a pair bonded already (as the data reader
+    /// requires).
     fn consistent(&self) -> Result<(), String> {
         let n = self.pos.len();
         if self.vel.len() != n || self.force.len() != n || self.at_build.len() != n {
@@ -248,6 +250,24 @@ impl Checkpoint<'_> {
             return Err(format!(
                 "inconsistent: bond ({}, {}) names a particle beyond {n}",
                 b.i, b.j
+            ));
+        }
+        if let Some(b) = self.bonds.iter().find(|b| b.i == b.j) {
+            return Err(format!(
+                "inconsistent: bond ({}, {}) joins a particle to itself",
+                b.i, b.j
+            ));
+        }
+        let mut pairs: Vec<(u32, u32)> = self
+            .bonds
+            .iter()
+            .map(|b| (b.i.min(b.j), b.i.max(b.j)))
+            .collect();
+        pairs.sort_unstable();
+        if let Some(w) = pairs.windows(2).find(|w| w[0] == w[1]) {
+            return Err(format!(
+                "inconsistent: particles {} and {} are bonded twice",
+                w[0].0, w[0].1
             ));
         }
         Ok(())
@@ -578,6 +598,27 @@ mod tests {
         assert!(Checkpoint::from_bytes(&v2)
             .unwrap_err()
             .contains("version 1"));
+    }
+
+    #[test]
+    fn bonds_to_oneself_or_twice_are_refused() {
+        let with = |bonds: Vec<BondPair>| {
+            let mut ck = sample();
+            ck.bonds = bonds.into();
+            Checkpoint::from_bytes(&ck.to_bytes()).map(|_| ())
+        };
+        let b = |i, j| BondPair { i, j };
+        assert_eq!(
+            with(vec![b(1, 1)]).unwrap_err(),
+            "inconsistent: bond (1, 1) joins a particle to itself"
+        );
+        for twice in [vec![b(0, 1), b(0, 1)], vec![b(0, 1), b(1, 0)]] {
+            assert_eq!(
+                with(twice).unwrap_err(),
+                "inconsistent: particles 0 and 1 are bonded twice"
+            );
+        }
+        assert_eq!(with(vec![b(1, 0)]), Ok(()));
     }
 
     #[test]

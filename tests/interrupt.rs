@@ -73,7 +73,7 @@ fn stopped(child: Child, out: &Path) -> u64 {
 
 #[test]
 fn sigint_sigterm_sighup_then_resume_gives_the_uninterrupted_bytes() {
-    let dir = scratch("interrupt");
+    let dir = Scratch::folder("interrupt");
     let path = scene_path("tiny_impact_long.toml");
     let scene = folders::scene("tiny_impact_long.toml");
     reference(&scene, &dir.join("full"));

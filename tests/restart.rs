@@ -19,7 +19,7 @@ fn stop_at(step: u64) -> RunOptions {
 
 #[test]
 fn split_runs_are_byte_identical_to_an_unbroken_one() {
-    let dir = scratch("restart-split");
+    let dir = Scratch::folder("restart-split");
     // 600 steps, thermo every 10, dumps every 50, checkpoints every 100: legs end off
     // every schedule, bonds break and the neighbour list is rebuilt within each leg.
     let scene = scene("small_impact.toml");
@@ -50,7 +50,7 @@ fn split_runs_are_byte_identical_to_an_unbroken_one() {
 
 #[test]
 fn a_damaged_newest_checkpoint_falls_back_to_the_older_one() {
-    let dir = scratch("restart-fallback");
+    let dir = Scratch::folder("restart-fallback");
     let scene = scene("small_impact.toml");
     reference(&scene, &dir.join("full"));
     let out = dir.join("run");
@@ -77,7 +77,7 @@ fn a_damaged_newest_checkpoint_falls_back_to_the_older_one() {
 
 #[test]
 fn unusable_checkpoints_are_refused_with_their_reasons() {
-    let dir = scratch("restart-refuse");
+    let dir = Scratch::folder("restart-refuse");
     let scene = scene("small_impact.toml");
     let out = dir.join("run");
     run(&scene, &out, &stop_at(50)).unwrap();
@@ -121,7 +121,7 @@ fn unusable_checkpoints_are_refused_with_their_reasons() {
 
 #[test]
 fn resume_and_rerun_say_what_is_there() {
-    let dir = scratch("restart-folders");
+    let dir = Scratch::folder("restart-folders");
     let scene = scene("small_impact.toml");
     let done = dir.join("done");
     reference(&scene, &done);
@@ -160,7 +160,7 @@ fn resume_and_rerun_say_what_is_there() {
 
 #[test]
 fn a_thermo_table_shorter_than_its_checkpoint_is_refused() {
-    let dir = scratch("restart-lost");
+    let dir = Scratch::folder("restart-lost");
     let scene = scene("small_impact.toml");
     let out = dir.join("run");
     run(&scene, &out, &stop_at(250)).unwrap();
@@ -198,7 +198,7 @@ fn survivor_steps(scene: &hvi_dem::scene::Scene) -> Vec<u64> {
 /// Stop after every step K of `name` and resume: each resumed run must end byte-identical
 /// to the uninterrupted one (thermo, dump, final state, bonds, analysis). Two workers.
 fn resume_at_every_step(name: &str) {
-    let dir = scratch(&format!("restart-every-{name}"));
+    let dir = Scratch::folder(&format!("restart-every-{name}"));
     let scene = scene(&format!("{name}.toml"));
     let full = dir.join("full");
     reference(&scene, &full);

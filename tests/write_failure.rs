@@ -15,7 +15,7 @@ use hvi_dem::checkpoint;
 
 #[test]
 fn a_failed_write_keeps_the_last_checkpoint_and_resume_recovers() {
-    let dir = scratch("write-failure");
+    let dir = Scratch::folder("write-failure");
     let path = scene_path("tiny_impact_long.toml");
     let scene = folders::scene("tiny_impact_long.toml");
     reference(&scene, &dir.join("full"));
@@ -59,7 +59,7 @@ fn a_failed_write_keeps_the_last_checkpoint_and_resume_recovers() {
 
 #[test]
 fn a_checkpoint_that_cannot_be_written_stops_the_run_and_keeps_the_one_before() {
-    let dir = scratch("checkpoint-failure");
+    let dir = Scratch::folder("checkpoint-failure");
     let path = scene_path("tiny_impact_long.toml");
     let scene = folders::scene("tiny_impact_long.toml");
     reference(&scene, &dir.join("full"));

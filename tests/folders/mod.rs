@@ -24,11 +24,6 @@ pub fn scene(name: &str) -> Scene {
     Scene::load(&scene_path(name)).unwrap()
 }
 
-/// A fresh, empty scratch folder for one test.
-pub fn scratch(tag: &str) -> Scratch {
-    Scratch::folder(tag)
-}
-
 /// `DIR.partial` of run folder `DIR`.
 pub fn partial(out: &Path) -> PathBuf {
     let mut s = out.as_os_str().to_owned();

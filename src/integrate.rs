@@ -40,7 +40,9 @@
 //!
 //! **Two kernels, one result.** [`Kernel::Stages`] runs the stage list exactly as written.
 //! [`Kernel::Fused`], the default, makes fewer passes over memory: stages 1, 3's
-//! displacement test and 4 run in one pass over the particles, and the break check
+//! displacement test and 4 run in one pass over the particles (the test left out while the
+//! steps' largest drifts since the build bound every displacement below skin/2, see
+//! [`crate::neighbor`]), and the break check
 //! measures only the bonds the previous bond stage listed as possibly over-stretched by
 //! now ([`crate::watch`]), which finds exactly the bonds the full check finds. Between
 //! the steps of one [`Engine::advance`] it also leaves stage 7 to the next step's pass,
@@ -331,26 +333,21 @@ impl Engine {
     /// stage 4, particle by particle. Returns whether the neighbour list must be rebuilt,
     /// and the largest drift `|dt v|` (σ) for the break watch. The operations and
     /// comparisons are those of the stages, so the bits are too.
+    ///
+    /// The test reads the positions at the build, so the pass leaves it out while the
+    /// neighbour list's drift bound shows it cannot find a particle moved, even if this
+    /// step's largest drift were twice the last one's ([`crate::neighbor`]). When the drift
+    /// outgrows that forecast and the bound no longer holds, the test runs after the pass
+    /// on its own. Either way it decides as the stage list's test does.
     fn integrate_test_clear(&mut self) -> (bool, f64) {
         let clock = Instant::now();
         let (dtf, dt) = (0.5 * self.dt / self.sys.mass, self.dt);
-        let limit = self.nl.displacement_limit_sq();
-        let at_build = self.nl.positions_at_build();
         let lagging = std::mem::take(&mut self.lagging);
+        let nl = &mut self.nl;
+        let test_in_pass = !nl.surely_valid_after(2.0 * nl.last_drift());
         let s = &mut self.sys;
-        assert_eq!(
-            at_build.len(),
-            s.pos.len(),
-            "the list is built for the state"
-        );
-        let (mut moved, mut drift_sq) = (false, 0.0f64);
-        for (((x, v), f), x0) in s
-            .pos
-            .iter_mut()
-            .zip(s.vel.iter_mut())
-            .zip(s.force.iter_mut())
-            .zip(at_build)
-        {
+        // One particle's kicks, drift and force clear; its drift squared.
+        let advance = |x: &mut Vector3<f64>, v: &mut Vector3<f64>, f: &mut Vector3<f64>| {
             if lagging {
                 *v += *f * dtf;
             }
@@ -358,11 +355,37 @@ impl Engine {
             let dx = *v * dt;
             *x += dx;
             *f = Vector3::zeros();
-            moved |= displaced(x, x0, limit);
-            drift_sq = drift_sq.max(dx.x * dx.x + dx.y * dx.y + dx.z * dx.z);
+            dx.x * dx.x + dx.y * dx.y + dx.z * dx.z
+        };
+        let (mut moved, mut drift_sq) = (false, 0.0f64);
+        let particles = s
+            .pos
+            .iter_mut()
+            .zip(s.vel.iter_mut())
+            .zip(s.force.iter_mut());
+        if test_in_pass {
+            let (limit, at_build) = (nl.displacement_limit_sq(), nl.positions_at_build());
+            assert_eq!(
+                at_build.len(),
+                s.id.len(),
+                "the list is built for the state"
+            );
+            for (((x, v), f), x0) in particles.zip(at_build) {
+                drift_sq = drift_sq.max(advance(x, v, f));
+                moved |= displaced(x, x0, limit);
+            }
+        } else {
+            for ((x, v), f) in particles {
+                drift_sq = drift_sq.max(advance(x, v, f));
+            }
+        }
+        let drift = drift_sq.sqrt();
+        nl.add_drift(drift);
+        if !test_in_pass && !nl.surely_valid_after(0.0) {
+            moved = nl.needs_rebuild(&s.pos);
         }
         self.times.integrate += clock.elapsed().as_secs_f64();
-        (moved, drift_sq.sqrt())
+        (moved, drift)
     }
 
     /// Stage 2, `fix bond/break`: every bond with `rsq > r_cut²` at the new positions is a
@@ -463,6 +486,9 @@ impl Engine {
     fn rebuild(&mut self, at: Option<&[Vector3<f64>]>) {
         let order = self.nl.build(at.unwrap_or(&self.sys.pos), &self.sys.id);
         self.sys.permute_clearing_forces(order, &mut self.moving);
+        if at.is_some() {
+            self.nl.forget_drift();
+        }
     }
 
     /// Stage 4: `F_i = 0` for every particle.

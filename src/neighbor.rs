@@ -6,6 +6,18 @@
 //! then no unlisted pair can have come within `r_eq`. A bond break never forces a rebuild:
 //! bonded pairs are ordinary pairs for the contact term.
 //!
+//! **A bound on the displacements.** The displacement test reads every position at the
+//! build, each step. It cannot find a particle moved while the steps' largest drifts since
+//! the build, summed, stay below `skin / 2` (triangle inequality), so the fused kernel
+//! feeds each step's largest drift to the list ([`NeighborList::add_drift`]) and skips the
+//! test while [`NeighborList::surely_valid_after`] says so: the same rebuilds, from fewer
+//! bytes read. The bound counts rounding too. A step moves a coordinate `x` to
+//! `fl(x + dt v)`, off by at most `u |x|` (`u = 2⁻⁵³`), so after `n` steps a particle has
+//! moved at most `S + 4 (n + 3) u (R + S)`, with `S` the sum of the computed largest drifts
+//! (its own rounding, `(n + 3) u S`, is inside the same term) and `R` the largest
+//! coordinate magnitude at the build. The test is skipped only when that plus a slack of
+//! 10⁻⁹ σ, far above the test's own rounding, is below `skin / 2`.
+//!
 //! **Storage order.** A build also decides where each particle is stored, as LAMMPS's atom
 //! sort does before its neighbour build: by neighbour cell in row-major order (x fastest,
 //! then y, then z, LAMMPS's bin order), and the particles of one cell by id. Particles that
@@ -41,6 +53,22 @@ pub struct NeighborList {
     cell_of: Vec<u32>,
     /// Number of builds so far.
     pub builds: u64,
+    /// What bounds the displacements since the build.
+    drift: DriftBound,
+}
+
+/// The drifts since the last build, for the bound of the module docs.
+#[derive(Debug, Clone, Copy, Default)]
+struct DriftBound {
+    /// `S`: the sum of the steps' largest drifts since the build (σ); infinite when not
+    /// known (a build at positions other than the current ones).
+    sum: f64,
+    /// `n`: the steps since the build.
+    steps: u64,
+    /// `R`: the largest coordinate magnitude at the build (σ).
+    reach: f64,
+    /// The largest drift of the last step (σ), kept across builds.
+    last: f64,
 }
 
 impl NeighborList {
@@ -91,6 +119,36 @@ impl NeighborList {
         moved
     }
 
+    /// One more step since the build, whose largest drift `|dt v|` was `drift` (σ).
+    pub fn add_drift(&mut self, drift: f64) {
+        let b = &mut self.drift;
+        b.sum += drift;
+        b.steps += 1;
+        b.last = drift;
+    }
+
+    /// The largest drift of the last step given to [`NeighborList::add_drift`] (σ).
+    pub fn last_drift(&self) -> f64 {
+        self.drift.last
+    }
+
+    /// The displacements since the build are not known to the bound: the list was built
+    /// at positions other than the current ones. The test then runs until the next build.
+    pub fn forget_drift(&mut self) {
+        self.drift.sum = f64::INFINITY;
+    }
+
+    /// True when, after one more step whose largest drift is `drift` (σ; 0 for none), no
+    /// particle can have moved more than `skin / 2` since the build: the displacement test
+    /// would find none (module docs).
+    pub fn surely_valid_after(&self, drift: f64) -> bool {
+        let b = &self.drift;
+        let (s, n) = (b.sum + drift, (b.steps + 1) as f64);
+        let u = 0.5 * f64::EPSILON;
+        let slack = 1e-9;
+        s + 4.0 * (n + 3.0) * u * (b.reach + s) + slack < 0.5 * self.skin
+    }
+
     /// The square of the displacement since the last build that calls for a rebuild,
     /// `(skin / 2)²`.
     pub fn displacement_limit_sq(&self) -> f64 {
@@ -119,6 +177,11 @@ impl NeighborList {
             return &self.order;
         }
         let grid = Grid::of(x, self.radius);
+        self.drift = DriftBound {
+            reach: grid.lo.abs().max().max(grid.hi.abs().max()),
+            last: self.drift.last,
+            ..Default::default()
+        };
         self.sort(x, id, &grid);
         self.pair_cells(&grid);
         &self.order
@@ -251,6 +314,8 @@ pub fn pairs_within(pos: &[Vector3<f64>], radius: f64) -> Vec<[u32; 2]> {
 /// The cell grid of one build: origin, cell size and cells per axis.
 struct Grid {
     lo: Vector3<f64>,
+    /// The far corner of the bounding box.
+    hi: Vector3<f64>,
     size: f64,
     dims: Vector3<usize>,
 }
@@ -267,7 +332,7 @@ impl Grid {
         let volume = (extent.x + radius) * (extent.y + radius) * (extent.z + radius);
         let size = radius.max((volume / (2.0 * n)).cbrt());
         let dims = extent.map(|e| (e / size).floor().clamp(0.0, 2.0 * n) as usize + 1);
-        Grid { lo, size, dims }
+        Grid { lo, hi, size, dims }
     }
 
     fn cells(&self) -> usize {
@@ -379,5 +444,87 @@ mod tests {
         let mut seen = sorted.clone();
         seen.sort_unstable();
         assert_eq!(seen, ids);
+    }
+
+    /// Drift every particle of `x` by `dx(k)` as the integrator does, `x += dx`, and give
+    /// the step's largest drift to the list.
+    fn drift(
+        nl: &mut NeighborList,
+        x: &mut [Vector3<f64>],
+        mut dx: impl FnMut(usize) -> Vector3<f64>,
+    ) {
+        let mut largest = 0.0f64;
+        for (k, p) in x.iter_mut().enumerate() {
+            let d = dx(k);
+            *p += d;
+            largest = largest.max(d.x * d.x + d.y * d.y + d.z * d.z);
+        }
+        nl.add_drift(largest.sqrt());
+    }
+
+    #[test]
+    fn the_drift_bound_never_skips_a_test_that_finds_a_particle_moved() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+        let ids: Vec<u32> = (1..=300).collect();
+        let (mut skipped, mut tested) = (0, 0);
+        for _ in 0..20 {
+            let mut nl = NeighborList::new(1.12, 0.3);
+            nl.build(&cloud(300, rng.random()), &ids);
+            let mut x = nl.positions_at_build().to_vec();
+            let v: Vec<Vector3<f64>> = (0..300)
+                .map(|_| Vector3::new(rng.random(), rng.random(), rng.random()) * 0.02)
+                .collect();
+            while !nl.needs_rebuild(&x) {
+                if nl.surely_valid_after(0.0) {
+                    skipped += 1;
+                } else {
+                    tested += 1;
+                }
+                drift(&mut nl, &mut x, |k| v[k] * (1.0 + rng.random::<f64>()));
+            }
+            assert!(
+                !nl.surely_valid_after(0.0),
+                "the bound let a moved particle pass"
+            );
+        }
+        assert!(
+            skipped > 2 * tested,
+            "the bound skips most tests: {skipped} against {tested}"
+        );
+    }
+
+    #[test]
+    fn the_drift_bound_counts_the_rounding_of_far_positions() {
+        // At 2⁴⁰ σ a coordinate's spacing is 2⁻¹² σ: a drift of 0.6 of it rounds up to a
+        // whole spacing every step, so the particle moves 1/0.6 times its summed drifts.
+        let far = Vector3::new(2f64.powi(40), 0.0, 0.0);
+        let mut nl = NeighborList::new(1.12, 0.3);
+        nl.build(&[far, far + Vector3::new(0.0, 5.0, 0.0)], &[1, 2]);
+        let mut x = nl.positions_at_build().to_vec();
+        let step = Vector3::new(0.6 * 2f64.powi(-12), 0.0, 0.0);
+        let mut steps = 0;
+        while !nl.needs_rebuild(&x) {
+            steps += 1;
+            drift(&mut nl, &mut x, |_| step);
+        }
+        assert!(
+            nl.drift.sum < 0.15,
+            "moved past skin/2 before the drifts summed to it"
+        );
+        assert!(!nl.surely_valid_after(0.0), "after {steps} steps");
+    }
+
+    #[test]
+    fn a_build_elsewhere_leaves_the_test_to_run_until_the_next_build() {
+        let pos = cloud(50, 2);
+        let ids: Vec<u32> = (1..=50).collect();
+        let mut nl = NeighborList::new(1.12, 0.3);
+        nl.build(&pos, &ids);
+        assert!(nl.surely_valid_after(0.1));
+        assert!(!nl.surely_valid_after(0.15), "skin/2 is not surely kept");
+        nl.forget_drift();
+        assert!(!nl.surely_valid_after(0.0));
+        nl.build(&pos, &ids);
+        assert!(nl.surely_valid_after(0.0));
     }
 }

@@ -358,6 +358,7 @@ impl Engine {
             dx.x * dx.x + dx.y * dx.y + dx.z * dx.z
         };
         let (mut moved, mut drift_sq) = (false, 0.0f64);
+        let n = s.pos.len();
         let particles = s
             .pos
             .iter_mut()
@@ -365,11 +366,7 @@ impl Engine {
             .zip(s.force.iter_mut());
         if test_in_pass {
             let (limit, at_build) = (nl.displacement_limit_sq(), nl.positions_at_build());
-            assert_eq!(
-                at_build.len(),
-                s.id.len(),
-                "the list is built for the state"
-            );
+            assert_eq!(at_build.len(), n, "the list is built for the state");
             for (((x, v), f), x0) in particles.zip(at_build) {
                 drift_sq = drift_sq.max(advance(x, v, f));
                 moved |= displaced(x, x0, limit);

@@ -172,16 +172,16 @@ impl NeighborList {
         self.start.push(0);
         self.order.clear();
         self.at_build.clear();
+        self.drift = DriftBound {
+            last: self.drift.last,
+            ..Default::default()
+        };
         if x.is_empty() {
             self.list.clear();
             return &self.order;
         }
         let grid = Grid::of(x, self.radius);
-        self.drift = DriftBound {
-            reach: grid.lo.abs().max().max(grid.hi.abs().max()),
-            last: self.drift.last,
-            ..Default::default()
-        };
+        self.drift.reach = grid.lo.abs().max().max(grid.hi.abs().max());
         self.sort(x, id, &grid);
         self.pair_cells(&grid);
         &self.order

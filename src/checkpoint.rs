@@ -2,7 +2,7 @@
 //! with a checksum.
 //!
 //! A run folder keeps its checkpoints in `checkpoints/step-NNNNNNNNNNNN.ckpt` (the step,
-//! zero-padded so names sort by step). Layout of version 2, all integers little-endian,
+//! zero-padded so names sort by step). Layout of version 3, all integers little-endian,
 //! every `f64` as its exact IEEE-754 bits:
 //!
 //! ```text
@@ -17,14 +17,16 @@
 //! neighbour builds so far; largest ledger error so far; wall seconds so far; byte lengths
 //! of `thermo.tsv` and `dump.lammpstrj` at this step; the step-0 ledger (the E₀
 //! reference) and the last thermo ledger; positions, velocities and forces (count + 3
-//! f64 each); positions at the last neighbour build (count + 3 f64 each); intact bonds in
-//! storage order (count + two u32); broken bonds in breaking order (count + two u32, step
-//! u64, length f64, energy f64, defect f64). A ledger is its step (u64), time, kinetic,
-//! contact, bond, broken, total and defect (f64), momentum (3 f64), bonds and breaks (u64).
-//! Version 2 added the breaking defect. Every per-particle array is in id order and every
-//! bond end is a particle number (id − 1), whatever order the engine stores its particles
-//! in; the engine's storage order is not saved, because it is a function of the positions
-//! at the last build and the ids (see [`crate::neighbor`]).
+//! f64 each); positions at the last neighbour build (count + 3 f64 each); the engine's
+//! storage order, the id in each slot (count + u32 each); intact bonds in storage order
+//! (count + two u32); broken bonds in breaking order (count + two u32, step u64, length
+//! f64, energy f64, defect f64). A ledger is its step (u64), time, kinetic, contact, bond,
+//! broken, total and defect (f64), momentum (3 f64), bonds and breaks (u64). Version 2
+//! added the breaking defect, version 3 the storage order. Every per-particle array is in
+//! id order and every bond end is a particle number (id − 1), whatever order the engine
+//! stores its particles in. The storage order is saved because a build renews it only
+//! every few builds (see [`crate::neighbor`]): it depends on the positions at the last
+//! build that renewed it, which are not kept.
 //!
 //! What is not stored is derived: bodies, names and masses from the scene; the neighbour
 //! list from the positions at its last build (it is a pure function of them); energies
@@ -47,7 +49,7 @@ use crate::system::BrokenBond;
 /// Magic bytes opening every checkpoint.
 const MAGIC: &[u8; 8] = b"HVIDEMCK";
 /// The format version this build writes and reads.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 /// Bytes before the payload: magic, version, payload length.
 const HEADER: usize = 8 + 4 + 8;
 
@@ -79,6 +81,8 @@ pub struct Checkpoint<'a> {
     pub last: Ledger,
     /// Id of the particle in each slot of the arrays below.
     pub id: Cow<'a, [u32]>,
+    /// The engine's storage order: the id of the particle in each of its slots.
+    pub storage: Cow<'a, [u32]>,
     /// Positions (σ), velocities (σ/τ) and forces (ε/σ) at `step`.
     pub pos: Cow<'a, [Vector3<f64>]>,
     pub vel: Cow<'a, [Vector3<f64>]>,
@@ -197,6 +201,10 @@ impl Checkpoint<'_> {
         vecs(p, &self.vel)?;
         vecs(p, &self.force)?;
         vecs(p, &self.at_build)?;
+        u64s(p, self.storage.len() as u64)?;
+        self.storage
+            .iter()
+            .try_for_each(|id| p.write_all(&id.to_le_bytes()))?;
         u64s(p, self.bonds.len() as u64)?;
         for b in self.bonds.iter() {
             p.write_all(&number(b.i).to_le_bytes())?;
@@ -239,6 +247,24 @@ impl Checkpoint<'_> {
                 self.vel.len(),
                 self.force.len(),
                 self.at_build.len()
+            ));
+        }
+        if self.storage.len() != n {
+            return Err(format!(
+                "inconsistent: {n} positions but a storage order of {} slots",
+                self.storage.len()
+            ));
+        }
+        let mut seen = vec![false; n];
+        if let Some(id) = self.storage.iter().find(|&&id| {
+            let fresh = (1..=n as u64).contains(&(id as u64)) && !seen[id as usize - 1];
+            if fresh {
+                seen[id as usize - 1] = true;
+            }
+            !fresh
+        }) {
+            return Err(format!(
+                "inconsistent: the storage order names id {id} twice or beyond {n}"
             ));
         }
         if let Some(b) = self
@@ -371,6 +397,8 @@ impl<'a> Reader<'a> {
         let vel = self.vecs()?;
         let force = self.vecs()?;
         let at_build = self.vecs()?;
+        let ns = self.count(4)?;
+        let storage = (0..ns).map(|_| self.u32()).collect::<Result<Vec<_>, _>>()?;
         let nb = self.count(8)?;
         let mut bonds = Vec::with_capacity(nb);
         for _ in 0..nb {
@@ -396,6 +424,7 @@ impl<'a> Reader<'a> {
         Ok(Checkpoint {
             scene,
             id: (1..=pos.len() as u32).collect::<Vec<_>>().into(),
+            storage: storage.into(),
             step,
             bonds_initial,
             builds,
@@ -528,6 +557,7 @@ mod tests {
         Checkpoint {
             scene: "name = \"é\"\n".into(),
             id: vec![1, 2].into(),
+            storage: vec![2, 1].into(),
             step: 1234,
             bonds_initial: 4,
             builds: 7,
@@ -619,6 +649,31 @@ mod tests {
             );
         }
         assert_eq!(with(vec![b(1, 0)]), Ok(()));
+    }
+
+    #[test]
+    fn a_storage_order_that_is_no_permutation_is_refused() {
+        let with = |storage: Vec<u32>| {
+            let mut ck = sample();
+            ck.storage = storage.into();
+            Checkpoint::from_bytes(&ck.to_bytes()).map(|_| ())
+        };
+        assert_eq!(
+            with(vec![1]).unwrap_err(),
+            "inconsistent: 2 positions but a storage order of 1 slots"
+        );
+        for (bad, named) in [
+            (vec![1, 1], 1),
+            (vec![0, 2], 0),
+            (vec![3, 1], 3),
+            (vec![2, u32::MAX], u32::MAX),
+        ] {
+            assert_eq!(
+                with(bad).unwrap_err(),
+                format!("inconsistent: the storage order names id {named} twice or beyond 2")
+            );
+        }
+        assert_eq!(with(vec![1, 2]), Ok(()));
     }
 
     #[test]

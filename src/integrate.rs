@@ -8,7 +8,7 @@
 //! |---|---|---|
 //! | 1. initial integrate | `fix nve` `initial_integrate` | `Engine::initial_integrate`: `v += ½ dt F/m`, then `x += dt v`, particle by particle |
 //! | 2. post-integrate | `fix bond/break` `post_integrate` | `Engine::post_integrate`: break check, rule, removal, booking |
-//! | 3. neighbour decision | `neighbor->decide()`, `atom->sort()`, `neighbor->build()` | `Engine::neighbor_decide`: when a particle moved more than skin/2, move the particles to their storage order and rebuild the list |
+//! | 3. neighbour decision | `neighbor->decide()`, `atom->sort()`, `neighbor->build()` | `Engine::neighbor_decide`: when a particle moved more than skin/2, rebuild the list, every `sort_every`-th build moving the particles to a renewed storage order |
 //! | 4. force clear | `force_clear()` | `Engine::force_clear`: `F_i = 0` |
 //! | 5. contact | `pair->compute()` | `Engine::contact`: pairs in neighbour-list order |
 //! | 6. bonds | `bond->compute()` | `Engine::bonds`: bonds in bond-list order |
@@ -28,9 +28,10 @@
 //!    `fbond = F(r)/r`, an exact `±0` when compressed).
 //!
 //! Every vector operation is per component (x, y, z), and `rsq = dx·dx + dy·dy + dz·dz`
-//! summed left to right. The neighbour list's row order is hvi-dem's own (storage order:
-//! neighbour cells in row-major order, by id within a cell, see [`crate::neighbor`]), and so is
-//! the bond order (by the owner's slot, each owner's bonds in the order read); LAMMPS sums
+//! summed left to right. The neighbour list's row order is hvi-dem's own (the cell order at
+//! the build: neighbour cells in row-major order, by id within a cell, see
+//! [`crate::neighbor`]), and so is the bond order (by the owner's slot in the storage
+//! order, each owner's bonds in the order read); LAMMPS sums
 //! in its own orders (bonds by owner id, with atom sorting off in the deck), so the sums
 //! agree with LAMMPS to round-off, not in every bit. Which bonds break is decided in
 //! LAMMPS's order, so ties go as in `fix bond/break`.
@@ -107,12 +108,17 @@ pub struct Setup {
 }
 
 /// Where a resumed run continues: its step, the positions of its last neighbour build
-/// (see [`NeighborList::positions_at_build`]) and its rebuild counter.
+/// (see [`NeighborList::positions_at_build`]), its rebuild counter and its storage order.
 #[derive(Debug, Clone, Copy)]
 pub struct Resume<'a> {
     pub step: u64,
+    /// One position per slot of the state given to [`Engine::resume`].
     pub at_build: &'a [Vector3<f64>],
     pub builds: u64,
+    /// The id in each slot of the run's storage order, which the particles move to
+    /// before the list is built at `at_build` (a permutation of the ids); `None` renews
+    /// the order at that build instead.
+    pub storage: Option<&'a [u32]>,
 }
 
 /// What one step did: the bonds it broke and, when asked, the potential energy at its end.
@@ -157,7 +163,7 @@ impl BreakScratch {
 /// asks for: without bonds there is no bond stage, without breaking no break check.
 ///
 /// Invariant: `sys.force` holds the forces at `sys.pos` with the current bond list, the
-/// particles are in the storage order of the last neighbour build, and the neighbour list
+/// particles are in the storage order of the last build that renewed it, and the neighbour list
 /// is valid for `sys.pos`; only [`Engine::step`] moves the state on.
 #[derive(Debug, Clone)]
 pub struct Engine {
@@ -183,18 +189,26 @@ impl Engine {
     /// particles in any slot order.
     pub fn new(sys: System, setup: &Setup) -> (Self, Potential) {
         let mut engine = Engine::assemble(sys, setup);
-        let potential = engine.setup(None);
+        let potential = engine.setup(None, true);
         (engine, potential)
     }
 
-    /// An engine continuing a run: the particles are sorted and the neighbour list rebuilt
-    /// from the positions of its last build (one per slot of `sys`, in any slot order) and
-    /// forces are evaluated at `sys.pos`, so the continued run is bit-identical to one that
-    /// never stopped. The potential energy now beside it.
-    pub fn resume(sys: System, setup: &Setup, at: Resume) -> (Self, Potential) {
+    /// An engine continuing a run: the particles move to the run's storage order, the
+    /// neighbour list is rebuilt from the positions of its last build (one per slot of
+    /// `sys`, in any slot order) and forces are evaluated at `sys.pos`, so the continued
+    /// run is bit-identical to one that never stopped. The potential energy now beside it.
+    pub fn resume(mut sys: System, setup: &Setup, at: Resume) -> (Self, Potential) {
+        let mut at_build = at.at_build.to_vec();
+        if let Some(storage) = at.storage {
+            let slot = sys.slots_by_id();
+            let order: Vec<u32> = storage.iter().map(|&id| slot[id as usize - 1]).collect();
+            sys.sort_bonds();
+            sys.permute(&order, &mut Scratch::default());
+            at_build = order.iter().map(|&k| at.at_build[k as usize]).collect();
+        }
         let mut engine = Engine::assemble(sys, setup);
         engine.step = at.step;
-        let potential = engine.setup(Some(at.at_build));
+        let potential = engine.setup(Some(&at_build), at.storage.is_none());
         engine.nl.builds = at.builds;
         (engine, potential)
     }
@@ -223,11 +237,11 @@ impl Engine {
         }
     }
 
-    /// LAMMPS's `Verlet::setup`: sort the particles and build the neighbour list (at
-    /// `at_build`, or the current positions), clear and evaluate forces with energies. No
-    /// break check, as in LAMMPS.
-    fn setup(&mut self, at_build: Option<&[Vector3<f64>]>) -> Potential {
-        self.rebuild(at_build);
+    /// LAMMPS's `Verlet::setup`: build the neighbour list (at `at_build`, or the current
+    /// positions), renewing the storage order when `renew`, clear and evaluate forces with
+    /// energies. No break check, as in LAMMPS.
+    fn setup(&mut self, at_build: Option<&[Vector3<f64>]>, renew: bool) -> Potential {
+        self.rebuild(at_build, renew);
         self.force_clear();
         Potential {
             contact: self.contact(true),
@@ -299,7 +313,7 @@ impl Engine {
         let breaks = self.post_integrate(Some(drift));
         if moved {
             let clock = Instant::now();
-            self.rebuild(None);
+            self.rebuild(None, self.nl.renews_next());
             self.times.neighbor += clock.elapsed().as_secs_f64();
         }
         let contact = self.contact(tally);
@@ -465,24 +479,31 @@ impl Engine {
         gone.len()
     }
 
-    /// Stage 3: when some particle has moved more than skin/2 since the last build, move
-    /// the particles to their storage order and rebuild the neighbour list. A break needs
+    /// Stage 3: when some particle has moved more than skin/2 since the last build, rebuild
+    /// the neighbour list, moving the particles to a renewed storage order when the build
+    /// is due to renew it ([`NeighborList::renews_next`]). A break needs
     /// no rebuild: bonded pairs are ordinary pairs for the contact term.
     fn neighbor_decide(&mut self) {
         let clock = Instant::now();
         if self.nl.needs_rebuild(&self.sys.pos) {
-            self.rebuild(None);
+            self.rebuild(None, self.nl.renews_next());
         }
         self.times.neighbor += clock.elapsed().as_secs_f64();
     }
 
     /// LAMMPS's `atom->sort()` and `neighbor->build()`: the list is built at `at` (one
-    /// position per slot; the current positions when `None`) and every particle array
-    /// moves to the storage order the build chose; the forces are cleared instead, as they
-    /// are recomputed next. The storage order depends on the positions at the build and the ids only.
-    fn rebuild(&mut self, at: Option<&[Vector3<f64>]>) {
-        let order = self.nl.build(at.unwrap_or(&self.sys.pos), &self.sys.id);
-        self.sys.permute_clearing_forces(order, &mut self.moving);
+    /// position per slot; the current positions when `None`); when `renew`, every particle
+    /// array moves to the storage order the build chose, the forces cleared instead, as
+    /// they are recomputed next. A renewed order depends on the positions at the build and
+    /// the ids only.
+    fn rebuild(&mut self, at: Option<&[Vector3<f64>]>, renew: bool) {
+        let x = at.unwrap_or(&self.sys.pos);
+        if renew {
+            let order = self.nl.build(x, &self.sys.id);
+            self.sys.permute_clearing_forces(order, &mut self.moving);
+        } else {
+            self.nl.build_keeping_order(x, &self.sys.id);
+        }
         if at.is_some() {
             self.nl.forget_drift();
         }

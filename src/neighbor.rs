@@ -18,36 +18,48 @@
 //! coordinate magnitude at the build. The test is skipped only when that plus a slack of
 //! 10⁻⁹ σ, far above the test's own rounding, is below `skin / 2`.
 //!
-//! **Storage order.** A build also decides where each particle is stored, as LAMMPS's atom
-//! sort does before its neighbour build: by neighbour cell in row-major order (x fastest,
-//! then y, then z, LAMMPS's bin order), and the particles of one cell by id. Particles that
-//! interact then sit close together in memory, and every loop over them reads a few
-//! sequential streams (its own cell, the next row, the next plane), which the processor
-//! prefetches at any size. (Taking the axes by their number of cells instead, the one with
-//! the most slowest, so that a plane holds as few particles as the box allows, measured
-//! 17 % slower on the 10⁶-particle benchmark impact: verification/bench/README.md.) The
-//! order is a function of the positions at the build and the ids only, never of the order
-//! before, so a run resumed from those positions sorts its particles exactly as the
-//! uninterrupted run did.
+//! **Storage order.** The first build, and every `sort_every`-th after it, also decides
+//! where each particle is stored, as LAMMPS's atom sort does before its neighbour build:
+//! by neighbour cell in row-major order (x fastest, then y, then z, LAMMPS's bin order),
+//! and the particles of one cell by id ([`NeighborList::build`]). Particles that interact
+//! then sit close together in memory, and every loop over them reads a few sequential
+//! streams (its own cell, the next row, the next plane), which the processor prefetches
+//! at any size. (Taking the axes by their number of cells instead, the one with the most
+//! slowest, so that a plane holds as few particles as the box allows, measured 17 % slower
+//! on the 10⁶-particle benchmark impact: verification/bench/README.md.) The builds in
+//! between ([`NeighborList::build_keeping_order`]) leave the particles in their slots,
+//! which moved little since the renewal, and list the same rows in the same cell order,
+//! named by slot; they skip moving every particle array, the part of a build whose cost
+//! per particle grows most with the system's size. A renewed order is a function of the
+//! positions at that build and the ids only, never of the order before; a checkpoint
+//! saves the order, so a resumed run continues in it.
 
 use nalgebra::Vector3;
 
-/// Half neighbour list in compressed rows over particles in storage order: row `s` belongs
-/// to the particle in slot `s` and holds `list[start[s]..start[s + 1]]`.
-#[derive(Debug, Clone, Default)]
+/// Half neighbour list in compressed rows, one row per particle: row `r` belongs to the
+/// particle in slot `row_slot[r]` and holds the slots `list[start[r]..start[r + 1]]`. Rows
+/// are in the build's cell order, which is the storage order right after a build that
+/// renews it.
+#[derive(Debug, Clone)]
 pub struct NeighborList {
     /// Listing radius `r_eq + skin` (σ).
     radius: f64,
     /// Skin (σ).
     skin: f64,
+    /// Builds from one renewal of the storage order to the next (module docs).
+    sort_every: u64,
     start: Vec<u32>,
     list: Vec<u32>,
+    /// The slot of each row's particle.
+    row_slot: Vec<u32>,
     /// Positions at the last build, in storage order, for the displacement test.
     at_build: Vec<Vector3<f64>>,
-    /// The storage order of the last build: `order[s]` is the slot, before the build, of
-    /// the particle now in slot `s`.
+    /// Scratch: the positions at the build in cell order, which the pair search scans.
+    in_cells: Vec<Vector3<f64>>,
+    /// The cell order of the last build: `order[r]` is the slot, at the build, of the
+    /// particle of row `r`; the new storage order when the build renews it.
     order: Vec<u32>,
-    /// Each cell's first slot.
+    /// Each cell's first row.
     cell_start: Vec<u32>,
     /// Scratch: each particle's cell.
     cell_of: Vec<u32>,
@@ -77,24 +89,40 @@ impl NeighborList {
         NeighborList {
             radius: cutoff + skin,
             skin,
-            ..Default::default()
+            // About every 200 steps in the benchmark impact (LAMMPS sorts every 1000 by
+            // default); 8 and 32 measured alike there (verification/bench/README.md).
+            sort_every: 32,
+            start: Vec::new(),
+            list: Vec::new(),
+            row_slot: Vec::new(),
+            at_build: Vec::new(),
+            in_cells: Vec::new(),
+            order: Vec::new(),
+            cell_start: Vec::new(),
+            cell_of: Vec::new(),
+            builds: 0,
+            drift: DriftBound::default(),
         }
     }
 
-    /// Every slot with its partners' slots, in storage order (the order the force loop
-    /// walks).
+    /// Every particle's slot with its partners' slots, row by row in the list's order
+    /// (the order the force loop walks).
     pub fn rows(&self) -> impl Iterator<Item = (usize, &[u32])> + '_ {
-        (0..self.start.len().saturating_sub(1)).map(|s| (s, self.row(s)))
+        self.row_slot
+            .iter()
+            .zip(self.start.windows(2))
+            .map(|(&i, w)| (i as usize, &self.list[w[0] as usize..w[1] as usize]))
     }
 
-    #[inline]
-    fn row(&self, s: usize) -> &[u32] {
-        &self.list[self.start[s] as usize..self.start[s + 1] as usize]
+    /// True when the next build is due to renew the storage order: the first build, and
+    /// every `sort_every`-th after it.
+    pub fn renews_next(&self) -> bool {
+        self.builds.is_multiple_of(self.sort_every)
     }
 
-    /// Positions at the last build, in storage order. The list and the order are a pure
-    /// function of them and the ids, so rebuilding from these restores both bit for bit,
-    /// e.g. after a restart.
+    /// Positions at the last build, in storage order. The list is a pure function of them,
+    /// the ids and the storage order, so rebuilding from these in that order restores it
+    /// bit for bit, e.g. after a restart.
     pub fn positions_at_build(&self) -> &[Vector3<f64>] {
         &self.at_build
     }
@@ -156,40 +184,61 @@ impl NeighborList {
     }
 
     /// Rebuild in O(N) at positions `x` of particles with ids `id` (both in the current
-    /// storage order), and return the new storage order: `order[s]` is the current slot of
-    /// the particle that goes to slot `s`. The caller moves its particles accordingly; the
-    /// rows from then on are in the new slots.
+    /// storage order), renewing the storage order, and return it: `order[s]` is the current
+    /// slot of the particle that goes to slot `s`. The caller moves its particles
+    /// accordingly; the rows from then on are in the new slots.
     ///
     /// Particles are binned into cubic cells at least `radius` wide (wider when they are
     /// spread thin, so that cells never outnumber 2N) and counting-sorted by cell, then by id
-    /// within a cell. Cell by
-    /// cell, each particle is paired with the particles after it in its own cell and those
-    /// in the 13 forward neighbour cells, so each pair is found once. The result is a pure
-    /// function of `x` and `id`.
+    /// within a cell: the cell order, which is the new storage order. Cell by cell, each
+    /// particle is paired with the particles after it in its own cell and those in the 13
+    /// forward neighbour cells, so each pair is found once. The result is a pure function
+    /// of `x` and `id`.
     pub fn build(&mut self, x: &[Vector3<f64>], id: &[u32]) -> &[u32] {
+        self.search(x, id);
+        std::mem::swap(&mut self.at_build, &mut self.in_cells);
+        self.row_slot.clear();
+        self.row_slot.extend(0..x.len() as u32);
+        &self.order
+    }
+
+    /// [`NeighborList::build`] without the renewal: the particles stay in their slots, and
+    /// the rows, in the same cell order, name them by those slots. The pairs, and the order
+    /// in which the force loop meets them, are those `build` would list.
+    pub fn build_keeping_order(&mut self, x: &[Vector3<f64>], id: &[u32]) {
+        self.search(x, id);
+        let order = &self.order;
+        self.list.iter_mut().for_each(|j| *j = order[*j as usize]);
+        self.row_slot.clone_from(&self.order);
+        self.at_build.clear();
+        self.at_build.extend_from_slice(x);
+    }
+
+    /// The search both builds share: the cell order into `order`, the positions in it into
+    /// `in_cells`, and the rows, partners named by their rows.
+    fn search(&mut self, x: &[Vector3<f64>], id: &[u32]) {
         self.builds += 1;
         self.start.clear();
         self.start.push(0);
         self.order.clear();
-        self.at_build.clear();
+        self.in_cells.clear();
         self.drift = DriftBound {
             last: self.drift.last,
             ..Default::default()
         };
         if x.is_empty() {
             self.list.clear();
-            return &self.order;
+            return;
         }
         let grid = Grid::of(x, self.radius);
         self.drift.reach = grid.lo.abs().max().max(grid.hi.abs().max());
         self.sort(x, id, &grid);
         self.pair_cells(&grid);
-        &self.order
     }
 
-    /// The storage order: a counting sort of the particles by cell into `order` and
-    /// `cell_start`, each cell's particles then sorted by id; and the
-    /// positions at the build in that order, `at_build`.
+    /// The cell order: a counting sort of the particles by cell into `order` and
+    /// `cell_start`, each cell's particles then sorted by id; and the positions at the
+    /// build in that order, `in_cells`.
     fn sort(&mut self, x: &[Vector3<f64>], id: &[u32], grid: &Grid) {
         let (n, ncell) = (x.len(), grid.cells());
         self.cell_of.clear();
@@ -220,7 +269,7 @@ impl NeighborList {
                 cell.sort_unstable_by_key(|&i| id[i as usize]);
             }
         }
-        self.at_build
+        self.in_cells
             .extend(self.order.iter().map(|&i| x[i as usize]));
     }
 
@@ -234,7 +283,7 @@ impl NeighborList {
     /// scans those runs, in that order, straight from the positions at the build.
     fn pair_cells(&mut self, grid: &Grid) {
         let rsq_max = self.radius * self.radius;
-        let (at, cell_start) = (&self.at_build, &self.cell_start);
+        let (at, cell_start) = (&self.in_cells, &self.cell_start);
         let (list, start) = (&mut self.list, &mut self.start);
         let d = grid.dims;
         let slot = |cell: usize| cell_start[cell] as usize;
@@ -420,6 +469,51 @@ mod tests {
         assert_eq!(nl.pair_count(), pairs_within(&pos[..150], 1.42).len());
         nl.build(&[], &[]);
         assert_eq!(nl.pair_count(), 0);
+    }
+
+    #[test]
+    fn a_build_keeping_the_order_lists_the_same_rows_named_by_slot() {
+        let pos = cloud(400, 5);
+        let ids: Vec<u32> = (1..=400).rev().collect();
+        let mut renewing = NeighborList::new(1.12, 0.3);
+        let order = renewing.build(&pos, &ids).to_vec();
+        let mut keeping = NeighborList::new(1.12, 0.3);
+        keeping.build_keeping_order(&pos, &ids);
+        assert_eq!(keeping.positions_at_build(), &pos[..]);
+        // Row by row, the same particles with the same partners in the same order: the
+        // renewed list names them by their new slots, the kept one by their slots now.
+        let renewed: Vec<(u32, Vec<u32>)> = renewing
+            .rows()
+            .map(|(s, row)| (order[s], row.iter().map(|&j| order[j as usize]).collect()))
+            .collect();
+        let kept: Vec<(u32, Vec<u32>)> = keeping
+            .rows()
+            .map(|(i, row)| (i as u32, row.to_vec()))
+            .collect();
+        assert_eq!(kept, renewed);
+        let slots: Vec<u32> = kept.iter().map(|&(i, _)| i).collect();
+        assert_ne!(
+            slots,
+            (0..400).collect::<Vec<u32>>(),
+            "rows in slot order prove nothing"
+        );
+        assert!(!keeping.needs_rebuild(&pos));
+        let mut moved = pos.clone();
+        moved[17].x += 0.151;
+        assert!(keeping.needs_rebuild(&moved));
+    }
+
+    #[test]
+    fn the_storage_order_is_renewed_at_the_first_build_and_every_sort_every_th() {
+        let pos = cloud(50, 6);
+        let ids: Vec<u32> = (1..=50).collect();
+        let mut nl = NeighborList::new(1.12, 0.3);
+        let mut renewals = Vec::new();
+        for b in 0..3 * nl.sort_every {
+            renewals.extend(nl.renews_next().then_some(b));
+            nl.build_keeping_order(&pos, &ids);
+        }
+        assert_eq!(renewals, [0, nl.sort_every, 2 * nl.sort_every]);
     }
 
     #[test]

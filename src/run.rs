@@ -296,6 +296,7 @@ fn restore(scene: &Scene, ck: &mut Checkpoint, shown: &str) -> Result<(Engine, S
             step: ck.step,
             at_build: &ck.at_build,
             builds: ck.builds,
+            storage: Some(&ck.storage),
         },
     );
     let same = |a: &Vector3<f64>, b: &Vector3<f64>| {
@@ -615,6 +616,7 @@ impl Job<'_> {
         let ck = Checkpoint {
             scene: self.scene.to_toml(),
             id: (&s.id[..]).into(),
+            storage: (&s.id[..]).into(),
             step: engine.steps_taken(),
             bonds_initial: p.bonds_initial as u64,
             builds: engine.neighbors().builds,

@@ -256,16 +256,13 @@ impl Checkpoint<'_> {
             ));
         }
         let mut seen = vec![false; n];
-        if let Some(id) = self.storage.iter().find(|&&id| {
-            let fresh = (1..=n as u64).contains(&(id as u64)) && !seen[id as usize - 1];
-            if fresh {
-                seen[id as usize - 1] = true;
+        for &id in self.storage.iter() {
+            let k = id as usize;
+            if !(1..=n).contains(&k) || std::mem::replace(&mut seen[k - 1], true) {
+                return Err(format!(
+                    "inconsistent: the storage order names id {id} twice or beyond {n}"
+                ));
             }
-            !fresh
-        }) {
-            return Err(format!(
-                "inconsistent: the storage order names id {id} twice or beyond {n}"
-            ));
         }
         if let Some(b) = self
             .bonds

@@ -627,13 +627,16 @@ mod tests {
             .contains("version 1"));
     }
 
+    /// What the reader says of the sample checkpoint changed by `change`, written out.
+    fn read_back(change: impl FnOnce(&mut Checkpoint)) -> Result<(), String> {
+        let mut ck = sample();
+        change(&mut ck);
+        Checkpoint::from_bytes(&ck.to_bytes()).map(|_| ())
+    }
+
     #[test]
     fn bonds_to_oneself_or_twice_are_refused() {
-        let with = |bonds: Vec<BondPair>| {
-            let mut ck = sample();
-            ck.bonds = bonds.into();
-            Checkpoint::from_bytes(&ck.to_bytes()).map(|_| ())
-        };
+        let with = |bonds: Vec<BondPair>| read_back(|ck| ck.bonds = bonds.into());
         let b = |i, j| BondPair { i, j };
         assert_eq!(
             with(vec![b(1, 1)]).unwrap_err(),
@@ -650,11 +653,7 @@ mod tests {
 
     #[test]
     fn a_storage_order_that_is_no_permutation_is_refused() {
-        let with = |storage: Vec<u32>| {
-            let mut ck = sample();
-            ck.storage = storage.into();
-            Checkpoint::from_bytes(&ck.to_bytes()).map(|_| ())
-        };
+        let with = |storage: Vec<u32>| read_back(|ck| ck.storage = storage.into());
         assert_eq!(
             with(vec![1]).unwrap_err(),
             "inconsistent: 2 positions but a storage order of 1 slots"

@@ -198,17 +198,21 @@ impl Engine {
     /// `sys`, in any slot order) and forces are evaluated at `sys.pos`, so the continued
     /// run is bit-identical to one that never stopped. The potential energy now beside it.
     pub fn resume(mut sys: System, setup: &Setup, at: Resume) -> (Self, Potential) {
-        let mut at_build = at.at_build.to_vec();
-        if let Some(storage) = at.storage {
-            let slot = sys.slots_by_id();
-            let order: Vec<u32> = storage.iter().map(|&id| slot[id as usize - 1]).collect();
-            sys.sort_bonds();
-            sys.permute(&order, &mut Scratch::default());
-            at_build = order.iter().map(|&k| at.at_build[k as usize]).collect();
-        }
+        let moved: Vec<Vector3<f64>>;
+        let at_build = match at.storage {
+            Some(storage) => {
+                let slot = sys.slots_by_id();
+                let order: Vec<u32> = storage.iter().map(|&id| slot[id as usize - 1]).collect();
+                sys.sort_bonds();
+                sys.permute(&order, &mut Scratch::default());
+                moved = order.iter().map(|&k| at.at_build[k as usize]).collect();
+                &moved[..]
+            }
+            None => at.at_build,
+        };
         let mut engine = Engine::assemble(sys, setup);
         engine.step = at.step;
-        let potential = engine.setup(Some(&at_build), at.storage.is_none());
+        let potential = engine.setup(Some(at_build), at.storage.is_none());
         engine.nl.builds = at.builds;
         (engine, potential)
     }

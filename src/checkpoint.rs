@@ -2,7 +2,7 @@
 //! with a checksum.
 //!
 //! A run folder keeps its checkpoints in `checkpoints/step-NNNNNNNNNNNN.ckpt` (the step,
-//! zero-padded so names sort by step). Layout of version 3, all integers little-endian,
+//! zero-padded so names sort by step). Layout of version 4, all integers little-endian,
 //! every `f64` as its exact IEEE-754 bits:
 //!
 //! ```text
@@ -17,16 +17,15 @@
 //! neighbour builds so far; largest ledger error so far; wall seconds so far; byte lengths
 //! of `thermo.tsv` and `dump.lammpstrj` at this step; the step-0 ledger (the E₀
 //! reference) and the last thermo ledger; positions, velocities and forces (count + 3
-//! f64 each); positions at the last neighbour build (count + 3 f64 each); the engine's
-//! storage order, the id in each slot (count + u32 each); intact bonds in storage order
-//! (count + two u32); broken bonds in breaking order (count + two u32, step u64, length
+//! f64 each); positions at the last neighbour build (count + 3 f64 each); intact bonds in
+//! the engine's order (count + two u32); broken bonds in breaking order (count + two u32, step u64, length
 //! f64, energy f64, defect f64). A ledger is its step (u64), time, kinetic, contact, bond,
 //! broken, total and defect (f64), momentum (3 f64), bonds and breaks (u64). Version 2
-//! added the breaking defect, version 3 the storage order. Every per-particle array is in
-//! id order and every bond end is a particle number (id − 1), whatever order the engine
-//! stores its particles in. The storage order is saved because a build renews it only
-//! every few builds (see [`crate::neighbor`]): it depends on the positions at the last
-//! build that renewed it, which are not kept.
+//! added the breaking defect, version 3 the engine's storage order, which version 4 drops:
+//! no sum depends on it (see [`crate::engine`]). Every per-particle array is in id order
+//! and every bond end is a particle number (id − 1), whatever order the engine stores its
+//! particles in. Of the bond order only each owner's bonds in their order matter: the
+//! resumed engine's first build regroups them by owner as the run's last build did.
 //!
 //! What is not stored is derived: bodies, names and masses from the scene; the neighbour
 //! list from the positions at its last build (it is a pure function of them); energies
@@ -49,7 +48,7 @@ use crate::system::BrokenBond;
 /// Magic bytes opening every checkpoint.
 const MAGIC: &[u8; 8] = b"HVIDEMCK";
 /// The format version this build writes and reads.
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
 /// Bytes before the payload: magic, version, payload length.
 const HEADER: usize = 8 + 4 + 8;
 
@@ -81,15 +80,13 @@ pub struct Checkpoint<'a> {
     pub last: Ledger,
     /// Id of the particle in each slot of the arrays below.
     pub id: Cow<'a, [u32]>,
-    /// The engine's storage order: the id of the particle in each of its slots.
-    pub storage: Cow<'a, [u32]>,
     /// Positions (σ), velocities (σ/τ) and forces (ε/σ) at `step`.
     pub pos: Cow<'a, [Vector3<f64>]>,
     pub vel: Cow<'a, [Vector3<f64>]>,
     pub force: Cow<'a, [Vector3<f64>]>,
     /// Positions at the last neighbour-list build (σ).
     pub at_build: Cow<'a, [Vector3<f64>]>,
-    /// Intact bonds between slots, in storage order.
+    /// Intact bonds between slots, in the engine's order.
     pub bonds: Cow<'a, [BondPair]>,
     /// Broken bonds, in the order they broke.
     pub broken: Cow<'a, [BrokenBond]>,
@@ -201,10 +198,6 @@ impl Checkpoint<'_> {
         vecs(p, &self.vel)?;
         vecs(p, &self.force)?;
         vecs(p, &self.at_build)?;
-        u64s(p, self.storage.len() as u64)?;
-        self.storage
-            .iter()
-            .try_for_each(|id| p.write_all(&id.to_le_bytes()))?;
         u64s(p, self.bonds.len() as u64)?;
         for b in self.bonds.iter() {
             p.write_all(&number(b.i).to_le_bytes())?;
@@ -248,21 +241,6 @@ impl Checkpoint<'_> {
                 self.force.len(),
                 self.at_build.len()
             ));
-        }
-        if self.storage.len() != n {
-            return Err(format!(
-                "inconsistent: {n} positions but a storage order of {} slots",
-                self.storage.len()
-            ));
-        }
-        let mut seen = vec![false; n];
-        for &id in self.storage.iter() {
-            let k = id as usize;
-            if !(1..=n).contains(&k) || std::mem::replace(&mut seen[k - 1], true) {
-                return Err(format!(
-                    "inconsistent: the storage order names id {id} twice or beyond {n}"
-                ));
-            }
         }
         if let Some(b) = self
             .bonds
@@ -394,8 +372,6 @@ impl<'a> Reader<'a> {
         let vel = self.vecs()?;
         let force = self.vecs()?;
         let at_build = self.vecs()?;
-        let ns = self.count(4)?;
-        let storage = (0..ns).map(|_| self.u32()).collect::<Result<Vec<_>, _>>()?;
         let nb = self.count(8)?;
         let mut bonds = Vec::with_capacity(nb);
         for _ in 0..nb {
@@ -421,7 +397,6 @@ impl<'a> Reader<'a> {
         Ok(Checkpoint {
             scene,
             id: (1..=pos.len() as u32).collect::<Vec<_>>().into(),
-            storage: storage.into(),
             step,
             bonds_initial,
             builds,
@@ -554,7 +529,6 @@ mod tests {
         Checkpoint {
             scene: "name = \"é\"\n".into(),
             id: vec![1, 2].into(),
-            storage: vec![2, 1].into(),
             step: 1234,
             bonds_initial: 4,
             builds: 7,
@@ -649,27 +623,6 @@ mod tests {
             );
         }
         assert_eq!(with(vec![b(1, 0)]), Ok(()));
-    }
-
-    #[test]
-    fn a_storage_order_that_is_no_permutation_is_refused() {
-        let with = |storage: Vec<u32>| read_back(|ck| ck.storage = storage.into());
-        assert_eq!(
-            with(vec![1]).unwrap_err(),
-            "inconsistent: 2 positions but a storage order of 1 slots"
-        );
-        for (bad, named) in [
-            (vec![1, 1], 1),
-            (vec![0, 2], 0),
-            (vec![3, 1], 3),
-            (vec![2, u32::MAX], u32::MAX),
-        ] {
-            assert_eq!(
-                with(bad).unwrap_err(),
-                format!("inconsistent: the storage order names id {named} twice or beyond 2")
-            );
-        }
-        assert_eq!(with(vec![1, 2]), Ok(()));
     }
 
     #[test]

@@ -51,34 +51,18 @@ pub fn contact_forces(
 }
 
 /// Bond forces (stretched bonds only), in bond-list order, added into `force`; the bond
-/// energy when `tally`. With `watch = Some((above, list))`, the index of every bond with
-/// `rsq > above` is also pushed onto `list`, in bond order (the break watch, see
-/// [`crate::watch`]).
+/// energy when `tally`.
 pub fn bond_forces(
     bond: &Bond,
     bonds: &[BondPair],
     pos: &[Vector3<f64>],
     force: &mut [Vector3<f64>],
     tally: bool,
-    watch: Option<(f64, &mut Vec<u32>)>,
 ) -> f64 {
     let mut energy = 0.0;
-    match watch {
-        None => {
-            for &b in bonds {
-                let (d, rsq) = bond_rsq(pos, b);
-                energy += apply_bond(bond, b, d, rsq, force, tally);
-            }
-        }
-        Some((above, list)) => {
-            for (k, &b) in bonds.iter().enumerate() {
-                let (d, rsq) = bond_rsq(pos, b);
-                if rsq > above {
-                    list.push(k as u32);
-                }
-                energy += apply_bond(bond, b, d, rsq, force, tally);
-            }
-        }
+    for &b in bonds {
+        let (d, rsq) = bond_rsq(pos, b);
+        energy += apply_bond(bond, b, d, rsq, force, tally);
     }
     energy
 }
@@ -87,7 +71,7 @@ pub fn bond_forces(
 /// No branch on `r > r_eq` (bonds sit at r_eq ± noise, so it would mispredict half the
 /// time): a compressed bond gets the exact zero of `max(r − r_eq, 0)`.
 #[inline]
-fn apply_bond(
+pub(crate) fn apply_bond(
     bond: &Bond,
     b: BondPair,
     d: Vector3<f64>,

@@ -3,8 +3,22 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 
+use crate::engine::Engine;
 use crate::forces::Potential;
-use crate::integrate::Engine;
+use crate::system::System;
+
+/// Kinetic energy `½ m Σ |v_i|²` and momentum `m Σ v_i` of `s`, each summed over the
+/// particles in id order (left to right, per component), so that no storage order enters
+/// them.
+pub fn kinetic_and_momentum(s: &System) -> (f64, Vector3<f64>) {
+    let (mut v2, mut p) = (0.0, Vector3::zeros());
+    for k in s.slots_by_id() {
+        let v = s.vel[k as usize];
+        v2 += v.norm_squared();
+        p += v;
+    }
+    (0.5 * s.mass * v2, p * s.mass)
+}
 
 /// Where every joule is at one step (reduced units: ε, m σ/τ).
 ///
@@ -34,8 +48,7 @@ impl Ledger {
     /// setup) tallied.
     pub fn of(engine: &Engine, potential: Potential) -> Ledger {
         let s = engine.state();
-        let kinetic = 0.5 * s.mass * s.vel.iter().map(|v| v.norm_squared()).sum::<f64>();
-        let momentum: Vector3<f64> = s.vel.iter().sum::<Vector3<f64>>() * s.mass;
+        let (kinetic, momentum) = kinetic_and_momentum(s);
         let broken = s.broken.iter().map(|b| b.energy).sum::<f64>();
         let defect = s.broken.iter().map(|b| b.defect).sum::<f64>();
         let (contact, bond) = (potential.contact, potential.bond);

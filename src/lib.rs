@@ -10,7 +10,7 @@
 //!
 //! A bond stretched beyond `r_cut` breaks for good ([`model::BreakRule`]); the pair keeps
 //! its contact term. Velocity Verlet, no damping, written as LAMMPS's stage list
-//! ([`integrate`]: the stages, and the order in which each force is summed, a contract
+//! ([`engine`]: the stages, and the order in which each force is summed, a contract
 //! for ports). The energy ledger ([`ledger::Ledger`]) counts kinetic, contact and bond
 //! energy plus the energy each bond carried off when it broke. Without breaking its total
 //! is conserved to the integrator's O(dt²); each break adds a first-order error, the
@@ -27,9 +27,9 @@ pub mod calibrate;
 pub mod checkpoint;
 pub mod compare;
 pub mod conformance;
+pub mod engine;
 pub mod error;
 pub mod forces;
-pub mod integrate;
 pub mod io;
 pub mod ledger;
 pub mod model;
@@ -42,4 +42,3 @@ pub mod stability;
 pub mod sweep;
 pub mod system;
 pub mod units;
-pub mod watch;

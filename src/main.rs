@@ -100,6 +100,10 @@ struct RunArgs {
     /// Stop after this step with a checkpoint, to be continued by `resume`.
     #[arg(long, value_name = "STEP")]
     stop_after: Option<u64>,
+    /// The engine's kernel, "stages" (the specification) or "fast" (the same bits)
+    /// [default: the scene's `[run] kernel`, else fast].
+    #[arg(long)]
+    kernel: Option<hvi_dem::engine::Kernel>,
 }
 
 #[derive(Args)]
@@ -258,7 +262,10 @@ fn dispatch(command: Command) -> Result<(), Error> {
 }
 
 fn cmd_run(a: RunArgs) -> Result<(), Error> {
-    let scene = load(a.scene.as_deref())?;
+    let mut scene = load(a.scene.as_deref())?;
+    if let Some(kernel) = a.kernel {
+        scene.run.kernel = kernel;
+    }
     let out = a.out.unwrap_or_else(|| Path::new("out").join(&scene.name));
     let opts = RunOptions {
         overwrite: a.force,

@@ -18,36 +18,37 @@
 //! coordinate magnitude at the build. The test is skipped only when that plus a slack of
 //! 10⁻⁹ σ, far above the test's own rounding, is below `skin / 2`.
 //!
-//! **Storage order.** The first build, and every `sort_every`-th after it, also decides
-//! where each particle is stored, as LAMMPS's atom sort does before its neighbour build:
-//! by neighbour cell in row-major order (x fastest, then y, then z, LAMMPS's bin order),
-//! and the particles of one cell by id ([`NeighborList::build`]). Particles that interact
-//! then sit close together in memory, and every loop over them reads a few sequential
-//! streams (its own cell, the next row, the next plane), which the processor prefetches
-//! at any size. (Taking the axes by their number of cells instead, the one with the most
-//! slowest, so that a plane holds as few particles as the box allows, measured 17 % slower
-//! on the 10⁶-particle benchmark impact: verification/bench/README.md.) The builds in
-//! between ([`NeighborList::build_keeping_order`]) leave the particles in their slots,
-//! which moved little since the renewal, and list the same rows in the same cell order,
-//! named by slot; they skip moving every particle array, the part of a build whose cost
-//! per particle grows most with the system's size. A renewed order is a function of the
-//! positions at that build and the ids only, never of the order before; a checkpoint
-//! saves the order, so a resumed run continues in it.
+//! **Row order and storage order.** A build sorts the particles by neighbour cell in
+//! row-major order (x fastest, then y, then z, LAMMPS's bin order), and the particles of
+//! one cell by id: the cell order, whose rows the force loop walks. The cells are the
+//! grid of the build, cubes of side `max(r_eq + skin, (V / 2N)^(1/3))` over the
+//! bounding box (`V` its volume, each edge widened by `r_eq + skin`), so the row order is a
+//! function of the positions at the build and the ids only. It is part of the summation
+//! contract ([`crate::engine`]).
+//!
+//! [`NeighborList::build_keeping_order`] names the particles by the slots they occupy;
+//! [`NeighborList::build`] also hands back the cell order as a new storage order, as
+//! LAMMPS's atom sort does before its neighbour build, and names the particles by their
+//! slots in it. The rows are the same either way. The fast kernel renews the storage order
+//! every few builds so that particles that interact sit close together in memory, and
+//! every loop over them reads a few sequential streams (its own cell, the next row, the
+//! next plane), which the processor prefetches at any size. (Taking the axes by their
+//! number of cells instead, the one with the most slowest, so that a plane holds as few
+//! particles as the box allows, measured 17 % slower on the 10⁶-particle benchmark impact:
+//! verification/bench/README.md.)
 
 use nalgebra::Vector3;
 
 /// Half neighbour list in compressed rows, one row per particle: row `r` belongs to the
 /// particle in slot `row_slot[r]` and holds the slots `list[start[r]..start[r + 1]]`. Rows
-/// are in the build's cell order, which is the storage order right after a build that
-/// renews it.
+/// are in the build's cell order, which is the storage order right after a
+/// [`NeighborList::build`].
 #[derive(Debug, Clone)]
 pub struct NeighborList {
     /// Listing radius `r_eq + skin` (σ).
     radius: f64,
     /// Skin (σ).
     skin: f64,
-    /// Builds from one renewal of the storage order to the next (module docs).
-    sort_every: u64,
     start: Vec<u32>,
     list: Vec<u32>,
     /// The slot of each row's particle.
@@ -89,9 +90,6 @@ impl NeighborList {
         NeighborList {
             radius: cutoff + skin,
             skin,
-            // About every 200 steps in the benchmark impact (LAMMPS sorts every 1000 by
-            // default); 8 and 32 measured alike there (verification/bench/README.md).
-            sort_every: 32,
             start: Vec::new(),
             list: Vec::new(),
             row_slot: Vec::new(),
@@ -114,10 +112,9 @@ impl NeighborList {
             .map(|(&i, w)| (i as usize, &self.list[w[0] as usize..w[1] as usize]))
     }
 
-    /// True when the next build is due to renew the storage order: the first build, and
-    /// every `sort_every`-th after it.
-    pub fn renews_next(&self) -> bool {
-        self.builds.is_multiple_of(self.sort_every)
+    /// The slot of each row's particle, in row order.
+    pub fn row_slots(&self) -> &[u32] {
+        &self.row_slot
     }
 
     /// Positions at the last build, in storage order. The list is a pure function of them,
@@ -501,19 +498,6 @@ mod tests {
         let mut moved = pos.clone();
         moved[17].x += 0.151;
         assert!(keeping.needs_rebuild(&moved));
-    }
-
-    #[test]
-    fn the_storage_order_is_renewed_at_the_first_build_and_every_sort_every_th() {
-        let pos = cloud(50, 6);
-        let ids: Vec<u32> = (1..=50).collect();
-        let mut nl = NeighborList::new(1.12, 0.3);
-        let mut renewals = Vec::new();
-        for b in 0..3 * nl.sort_every {
-            renewals.extend(nl.renews_next().then_some(b));
-            nl.build_keeping_order(&pos, &ids);
-        }
-        assert_eq!(renewals, [0, nl.sort_every, 2 * nl.sort_every]);
     }
 
     #[test]

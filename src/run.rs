@@ -22,9 +22,9 @@ use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::checkpoint::{self, Checkpoint};
+use crate::engine::{Engine, Resume, StageTimes};
 use crate::error::Error;
 use crate::forces::Potential;
-use crate::integrate::{Engine, Resume, StageTimes};
 use crate::io::atomic::{self, Stream};
 use crate::io::{dump, thermo};
 use crate::ledger::Ledger;
@@ -71,8 +71,9 @@ pub struct Summary {
     pub stability: Stability,
     pub neighbor_builds: u64,
     /// Seconds per stage of the step, and writing output (of the last leg, when the run
-    /// was resumed; `wall_seconds` counts every leg).
-    pub stage_seconds: StageTimes,
+    /// was resumed; `wall_seconds` counts every leg). The stage list carries no timers:
+    /// `null` with `kernel = "stages"`.
+    pub stage_seconds: Option<StageTimes>,
     pub output_seconds: f64,
     /// Seconds in the step loop of the last leg: the steps and the output written between
     /// them, not the setup before or the analysis after (what LAMMPS reports as "Loop
@@ -95,7 +96,7 @@ struct Counts {
     broken: usize,
     steps: u64,
     builds: u64,
-    times: StageTimes,
+    times: Option<StageTimes>,
 }
 
 impl Counts {
@@ -296,7 +297,6 @@ fn restore(scene: &Scene, ck: &mut Checkpoint, shown: &str) -> Result<(Engine, S
             step: ck.step,
             at_build: &ck.at_build,
             builds: ck.builds,
-            storage: Some(&ck.storage),
         },
     );
     let same = |a: &Vector3<f64>, b: &Vector3<f64>| {
@@ -616,7 +616,6 @@ impl Job<'_> {
         let ck = Checkpoint {
             scene: self.scene.to_toml(),
             id: (&s.id[..]).into(),
-            storage: (&s.id[..]).into(),
             step: engine.steps_taken(),
             bonds_initial: p.bonds_initial as u64,
             builds: engine.neighbors().builds,

@@ -13,8 +13,8 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::build::{seed_velocities, Shape, Sites};
+use crate::engine::{Kernel, Setup};
 use crate::error::Error;
-use crate::integrate::{Kernel, Setup};
 use crate::io::lammps_data::read_data;
 use crate::model::{BondPair, Breaking, Material};
 use crate::neighbor::pairs_within;
@@ -75,6 +75,14 @@ pub struct RunSpec {
     /// writes one only at step 0 and when the run is interrupted. Default 10000.
     #[serde(default = "default_checkpoint_every")]
     pub checkpoint_every: u64,
+    /// The engine's kernel, `"stages"` (the specification, plain) or `"fast"`: the same
+    /// bits, the fast one quicker. Default `"fast"`.
+    #[serde(default, skip_serializing_if = "is_fast")]
+    pub kernel: Kernel,
+}
+
+fn is_fast(kernel: &Kernel) -> bool {
+    *kernel == Kernel::Fast
 }
 
 fn default_thermo_every() -> u64 {
@@ -260,14 +268,15 @@ impl Scene {
         }
     }
 
-    /// What the engine integrates with: material, breaking, dt and skin.
+    /// What the engine integrates with: material, breaking, dt, skin and kernel.
     pub fn setup(&self) -> Setup {
         Setup {
             material: self.material,
             breaking: self.breaking,
             dt: self.run.dt,
             skin: self.run.skin,
-            kernel: Kernel::default(),
+            kernel: self.run.kernel,
+            renew_every: Setup::default_renewal(),
         }
     }
 

@@ -34,10 +34,10 @@ pub struct System {
     pub body: Vec<u32>,
     /// Mass of every particle (m): the model is mono-disperse.
     pub mass: f64,
-    /// Intact bonds between slots, grouped by the owner's slot in slot order, each owner's
-    /// bonds in the order read. In id order this is LAMMPS's storage order (by owner id)
-    /// with `newton_bond on`; moving the particles between slots moves each owner's bonds
-    /// with it.
+    /// Intact bonds between slots, grouped by owner (the particle named first), each
+    /// owner's bonds in the order read. Outside an engine the groups are in slot order
+    /// (in id order, LAMMPS's storage order with `newton_bond on`); a running engine keeps
+    /// them in the row order of its neighbour list (see [`crate::engine`]).
     pub bonds: Vec<BondPair>,
     /// Bonds broken so far, in the order they broke.
     pub broken: Vec<BrokenBond>,
@@ -110,30 +110,50 @@ impl System {
         for a in [&mut self.body, &mut self.id] {
             gather(a, order, &mut scratch.numbers);
         }
-        let new_slot = &mut scratch.numbers;
-        new_slot.clear();
-        new_slot.resize(order.len(), 0);
-        for (s, &i) in order.iter().enumerate() {
-            new_slot[i as usize] = s as u32;
-        }
-        // Where each owner's bonds start in the list, then the owners' runs in the new order.
-        let first = &mut scratch.first;
-        first.clear();
-        first.resize(order.len() + 1, 0);
-        for b in &self.bonds {
-            first[b.i as usize + 1] += 1;
-        }
-        for s in 0..order.len() {
-            first[s + 1] += first[s];
-        }
-        let moved = &mut scratch.bonds;
-        moved.clear();
-        for &i in order {
-            let run = &self.bonds[first[i as usize] as usize..first[i as usize + 1] as usize];
-            moved.extend(run.iter().map(|b| BondPair {
+        let new_slot = ranks(order, &mut scratch.numbers);
+        self.regroup_bonds(
+            new_slot,
+            |b| BondPair {
                 i: new_slot[b.i as usize],
                 j: new_slot[b.j as usize],
-            }));
+            },
+            &mut scratch.first,
+            &mut scratch.bonds,
+        );
+    }
+
+    /// Regroup the bonds by owner into the owners' order `order` (`order[r]` the slot of
+    /// the `r`-th owner), each owner's bonds in their order, the particles staying in their
+    /// slots: what a neighbour build does to the bond list.
+    pub fn group_bonds_by_owner(&mut self, order: &[u32], scratch: &mut Scratch) {
+        let rank = ranks(order, &mut scratch.numbers);
+        self.regroup_bonds(rank, |b| b, &mut scratch.first, &mut scratch.bonds);
+    }
+
+    /// A stable counting sort of the bonds by their owner's rank `rank[slot]`, each mapped
+    /// by `relabel`, through the buffers `first` and `moved`.
+    fn regroup_bonds(
+        &mut self,
+        rank: &[u32],
+        relabel: impl Fn(BondPair) -> BondPair,
+        first: &mut Vec<u32>,
+        moved: &mut Vec<BondPair>,
+    ) {
+        // Where each rank's bonds start in the new list; then each bond to its place.
+        first.clear();
+        first.resize(rank.len() + 1, 0);
+        for b in &self.bonds {
+            first[rank[b.i as usize] as usize + 1] += 1;
+        }
+        for r in 0..rank.len() {
+            first[r + 1] += first[r];
+        }
+        moved.clear();
+        moved.resize(self.bonds.len(), BondPair { i: 0, j: 0 });
+        for &b in &self.bonds {
+            let at = &mut first[rank[b.i as usize] as usize];
+            moved[*at as usize] = relabel(b);
+            *at += 1;
         }
         std::mem::swap(&mut self.bonds, moved);
     }
@@ -152,6 +172,16 @@ pub fn slots_by_id(id: &[u32]) -> Vec<u32> {
         slot[i as usize - 1] = k as u32;
     }
     slot
+}
+
+/// The rank of each slot in `order` (`order[r]` the slot of rank `r`), built in `rank`.
+fn ranks<'a>(order: &[u32], rank: &'a mut Vec<u32>) -> &'a [u32] {
+    rank.clear();
+    rank.resize(order.len(), 0);
+    for (r, &slot) in order.iter().enumerate() {
+        rank[slot as usize] = r as u32;
+    }
+    rank
 }
 
 /// `a[order[s]]` for every `s`, built in `spare`, which then swaps places with `a`.

@@ -2,7 +2,7 @@
 //! both branches of the pair potential, and the energy a breaking bond carries off.
 
 use hvi_dem::build::Shape;
-use hvi_dem::integrate::{Engine, Kernel, Setup};
+use hvi_dem::engine::{Engine, Kernel, Setup};
 use hvi_dem::ledger::Ledger;
 use hvi_dem::model::{BreakRule, Breaking, Material};
 use hvi_dem::scene::{Body, RunSpec, Scene};
@@ -34,6 +34,7 @@ fn pair_engine(
             dump_every: 0,
             skin: 0.3,
             checkpoint_every: 0,
+            kernel: Default::default(),
         },
         bodies: vec![Body {
             name: "pair".into(),
@@ -55,6 +56,7 @@ fn pair_engine(
         dt,
         skin: 0.3,
         kernel: Kernel::Stages,
+        renew_every: None,
     };
     Engine::new(sys, &setup)
 }

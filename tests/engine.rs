@@ -2,7 +2,7 @@
 
 mod scratch;
 
-use hvi_dem::integrate::Engine;
+use hvi_dem::engine::Engine;
 use hvi_dem::ledger::Ledger;
 use hvi_dem::run::{run, RunOptions};
 use hvi_dem::scene::Scene;
@@ -122,15 +122,48 @@ fn without_breaking_the_ledger_is_second_order() {
     );
 }
 
-/// The fused kernel gives the stage list's bits: advanced by 1, 2, … 7 steps at a time
-/// (so that it folds stage 7 into the next step's pass within each call), it ends each
-/// call with the breaks, the energies, the positions, velocities, forces, bond list and
-/// broken bonds of the stage list stepped one step at a time. Run on the canonical cross-check scenes, the restart scenes
+/// The state of an engine in id order, as bits: positions, velocities and forces by id,
+/// the bond list in the engine's order with its ends as ids, and the broken bonds.
+type Bits = (
+    Vec<u64>,
+    Vec<u64>,
+    Vec<u64>,
+    Vec<(u32, u32)>,
+    Vec<hvi_dem::system::BrokenBond>,
+);
+
+fn bits(e: &Engine) -> Bits {
+    let s = e.state();
+    let v = |x: &[nalgebra::Vector3<f64>]| -> Vec<u64> {
+        s.in_id_order(x)
+            .iter()
+            .flat_map(|p| p.iter().map(|c| c.to_bits()).collect::<Vec<_>>())
+            .collect()
+    };
+    (
+        v(&s.pos),
+        v(&s.vel),
+        v(&s.force),
+        s.bonds
+            .iter()
+            .map(|b| (s.id[b.i as usize], s.id[b.j as usize]))
+            .collect(),
+        s.broken.clone(),
+    )
+}
+
+/// No performance setting changes a bit: the fast kernel with the storage order renewed
+/// every build, every 8th, every 32nd and never, each advanced by 1, 2, … 7 steps at a
+/// time (so that it folds stage 7 into the next step's pass within each call, and each
+/// variant stops at other steps), ends each call with the breaks, the energies, and the
+/// positions, velocities, forces, bond list (in order) and broken bonds of the stage list
+/// stepped one step at a time. Run on the canonical cross-check scenes, the restart scenes
 /// (one of which has an over-stretched bond surviving step 1, which the next check must
 /// find again through the break watch) and the first 1000 steps of the default impact.
 #[test]
-fn the_fused_kernel_gives_the_stage_lists_bits() {
-    use hvi_dem::integrate::{Kernel, Setup, Tally};
+fn both_kernels_and_every_renewal_interval_give_the_same_bits() {
+    use hvi_dem::engine::{Kernel, Setup, Tally};
+    use std::num::NonZeroU64;
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut scenes: Vec<(String, Scene)> = [
         "block6",
@@ -153,58 +186,88 @@ fn the_fused_kernel_gives_the_stage_lists_bits() {
     let mut default = Scene::default_scene();
     default.run.steps = Some(1000);
     scenes.push(("default".into(), default));
+    let intervals = [
+        NonZeroU64::new(1),
+        NonZeroU64::new(8),
+        NonZeroU64::new(32),
+        None,
+    ];
     let mut survived = 0;
+    let mut renewed_apart = 0;
     for (name, scene) in &scenes {
         let sys = scene.build().unwrap();
-        let start = |kernel| {
+        let start = |kernel, renew_every| {
             let setup = Setup {
                 kernel,
+                renew_every,
                 ..scene.setup()
             };
             Engine::new(sys.clone(), &setup)
         };
-        let ((mut a, pa), (mut b, pb)) = (start(Kernel::Stages), start(Kernel::Fused));
-        assert_eq!(pa, pb, "{name}: step-0 energies");
-        let bits = |e: &Engine| {
-            let s = e.state();
-            let v = |x: &[nalgebra::Vector3<f64>]| -> Vec<u64> {
-                x.iter()
-                    .flat_map(|p| p.iter().map(|c| c.to_bits()))
-                    .collect()
-            };
-            (
-                v(&s.pos),
-                v(&s.vel),
-                v(&s.force),
-                s.bonds.clone(),
-                s.broken.clone(),
-            )
-        };
+        let (mut reference, p0) = start(Kernel::Stages, None);
+        assert_eq!(reference.kernel(), Kernel::Stages);
+        // Each fast variant: its engine, the step it has reached, the breaks the stage
+        // list has made since the variant's last call, and that call's tally.
+        let mut fast: Vec<(Engine, u64, usize, Tally)> = intervals
+            .iter()
+            .map(|&k| {
+                let (e, p) = start(Kernel::Fast, k);
+                assert_eq!(p, p0, "{name}: step-0 energies");
+                assert_eq!(e.kernel(), Kernel::Fast);
+                (
+                    e,
+                    0,
+                    0,
+                    Tally {
+                        breaks: 0,
+                        potential: None,
+                    },
+                )
+            })
+            .collect();
         let cutsq = scene.breaking.map_or(f64::INFINITY, |b| b.r_cut * b.r_cut);
-        // The fused engine advances by 1, 2, … 7 steps at a time, the stage list by one.
-        let (mut step, mut chunk) = (0, 0);
-        while step < scene.steps() {
-            chunk = chunk % 7 + 1;
-            let n = chunk.min(scene.steps() - step);
-            let mut ta = a.step(true);
-            let mut breaks = ta.breaks;
-            for k in 1..=n {
-                if k > 1 {
-                    ta = a.step(true);
-                    breaks += ta.breaks;
+        for step in 0..scene.steps() {
+            for (v, (e, at, since, tally)) in fast.iter_mut().enumerate() {
+                if *at == step {
+                    let n = ((step + v as u64) % 7 + 1).min(scene.steps() - step);
+                    *tally = e.advance(n, true);
+                    (*at, *since) = (step + n, 0);
                 }
-                let s = a.state();
-                survived += usize::from(s.bonds.iter().any(|bd| {
+            }
+            let t = reference.step(true);
+            let s = reference.state();
+            survived +=
+                usize::from(s.bonds.iter().any(|bd| {
                     (s.pos[bd.i as usize] - s.pos[bd.j as usize]).norm_squared() > cutsq
                 }));
+            let want = bits(&reference);
+            for (v, (e, at, since, tally)) in fast.iter_mut().enumerate() {
+                *since += t.breaks;
+                if *at == step + 1 {
+                    let label = format!("{name}, renewal {:?}, at step {}", intervals[v], step + 1);
+                    let got = bits(e);
+                    assert!(got.3 == want.3, "{label}: bond list differs");
+                    assert!(got == want, "{label}: state differs");
+                    assert_eq!(
+                        Tally {
+                            breaks: *since,
+                            ..t
+                        },
+                        *tally,
+                        "{label}: tally"
+                    );
+                }
             }
-            step += n;
-            let tb = b.advance(n, true);
-            assert_eq!(Tally { breaks, ..ta }, tb, "{name}: steps to {step}");
-            assert!(bits(&a) == bits(&b), "{name}: state differs at step {step}");
         }
+        // The renewals moved the particles: slot orders differ between variants.
+        let (every, never) = (&fast[0].0.state().id, &fast[3].0.state().id);
+        renewed_apart += usize::from(every != never);
     }
     assert!(survived > 0, "no step had a surviving over-stretched bond");
+    assert!(
+        renewed_apart > 0,
+        "no scene's renewals moved a particle: the test proves nothing"
+    );
 }
 
 /// The storage order is a function of the positions and ids alone: the same state handed

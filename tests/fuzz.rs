@@ -12,7 +12,7 @@ use proptest::prelude::*;
 use proptest::sample::select;
 
 use hvi_dem::checkpoint::{fnv1a, Checkpoint, VERSION};
-use hvi_dem::integrate::Engine;
+use hvi_dem::engine::Engine;
 use hvi_dem::io::dump::{read_frames, write_frame};
 use hvi_dem::io::lammps_data::{parse_data, read_data};
 use hvi_dem::scene::Scene;

@@ -118,11 +118,11 @@ fn force_checks(r: &Runs) -> [(f64, f64); 2] {
         })
         .collect();
     let (pos, bonds) = (sys.pos.clone(), sys.bonds.clone());
-    let setup = hvi_dem::integrate::Setup {
+    let setup = hvi_dem::engine::Setup {
         breaking: None,
         ..r.scene.setup()
     };
-    let (e, _) = hvi_dem::integrate::Engine::new(sys, &setup);
+    let (e, _) = hvi_dem::engine::Engine::new(sys, &setup);
     let s = e.state();
     let mine: Vec<[f64; 3]> = s.in_id_order(&s.force).iter().map(|&f| f.into()).collect();
     let last = force_error(r, &pos, &bonds, &mine, &r.serial.forces_last);

@@ -182,7 +182,7 @@ fn a_thermo_table_shorter_than_its_checkpoint_is_refused() {
 /// Steps (1-based) after which some intact bond is longer than r_cut: at those steps an
 /// over-stretched bond survived the break rule and was applied in the bond stage.
 fn survivor_steps(scene: &hvi_dem::scene::Scene) -> Vec<u64> {
-    let (mut e, _) = hvi_dem::integrate::Engine::new(scene.build().unwrap(), &scene.setup());
+    let (mut e, _) = hvi_dem::engine::Engine::new(scene.build().unwrap(), &scene.setup());
     let cutsq = scene.breaking.unwrap().r_cut.powi(2);
     (1..=scene.steps())
         .filter(|_| {

@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use hvi_dem::integrate::Engine;
+use hvi_dem::engine::Engine;
 use hvi_dem::ledger::Ledger;
 use hvi_dem::model::Material;
 use hvi_dem::plot::{Chart, Line, PALETTE};

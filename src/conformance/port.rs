@@ -12,8 +12,8 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
 
 use super::{read_scene, read_suite, Variant};
+use crate::engine::{Engine, Resume};
 use crate::error::Error;
-use crate::integrate::{Engine, Resume};
 use crate::io::atomic;
 use crate::io::dump::Frame;
 use crate::io::float;
@@ -155,7 +155,7 @@ pub fn run(scene: &Scene, variant: Variant, perturbation: Perturbation) -> Resul
 /// the potential energy there.
 fn restate(
     engine: Engine,
-    setup: &crate::integrate::Setup,
+    setup: &crate::engine::Setup,
     change: impl FnOnce(&mut System),
 ) -> (Engine, crate::forces::Potential) {
     let step = engine.steps_taken();
@@ -170,7 +170,6 @@ fn restate(
             step,
             at_build: &at_build,
             builds,
-            storage: None,
         },
     )
 }
@@ -189,7 +188,7 @@ fn record(
     if let Some(p) = potential.filter(|_| schedule.thermo_at(step)) {
         out.energies.push(Energies {
             step,
-            kinetic: 0.5 * s.mass * s.vel.iter().map(|v| v.norm_squared()).sum::<f64>(),
+            kinetic: crate::ledger::kinetic_and_momentum(s).0,
             contact: p.contact,
             bond: p.bond,
             breaks: s.broken.len(),

@@ -4,8 +4,8 @@
 
 use std::time::Instant;
 
+use crate::engine::Engine;
 use crate::error::Error;
-use crate::integrate::Engine;
 use crate::scene::Scene;
 
 /// Atom-steps above which a grid needs an explicit `--large`: 10¹⁰ is about 11 minutes

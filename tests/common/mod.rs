@@ -8,7 +8,7 @@ use std::process::Command;
 use std::sync::{Arc, Mutex, OnceLock};
 
 use hvi_dem::compare::Run;
-use hvi_dem::integrate::Engine;
+use hvi_dem::engine::Engine;
 use hvi_dem::io::deck::{deck, write_deck, DeckOptions};
 use hvi_dem::io::dump::Frame;
 use hvi_dem::ledger::Ledger;

@@ -2,7 +2,7 @@
 //! at a fixed horizon against a dt/16 reference, and the largest ledger error, over a
 //! sweep of dt; least-squares order of each.
 
-use hvi_dem::integrate::{Engine, Setup};
+use hvi_dem::engine::{Engine, Setup};
 use hvi_dem::ledger::Ledger;
 use hvi_dem::scene::Scene;
 use nalgebra::Vector3;

@@ -3,8 +3,8 @@
 #![allow(dead_code)]
 
 use hvi_dem::build::Shape;
+use hvi_dem::engine::{Engine, Setup};
 use hvi_dem::forces::Potential;
-use hvi_dem::integrate::{Engine, Setup};
 use hvi_dem::ledger::Ledger;
 use hvi_dem::model::{BreakRule, Breaking, Material};
 use hvi_dem::scene::{Body, RunSpec, Scene};
@@ -160,6 +160,7 @@ impl Case {
                 dump_every: 0,
                 skin: 0.3,
                 checkpoint_every: 0,
+                kernel: Default::default(),
             },
             bodies,
         }
@@ -207,7 +208,7 @@ pub fn internal_energy(engine: &Engine, ledger: &Ledger) -> f64 {
 /// the whole `φ_b(r_n)`. Returns `Σ ½ κ (r_n − r_eq) |r_n − r_{n−1}|` over the bonds that
 /// broke in the step whose start positions, in id order, were `before`.
 pub fn break_defect(engine: &Engine, before: &[Vector3<f64>], first_new: usize) -> f64 {
-    let Some(bond) = engine.bond() else {
+    let Some(bond) = engine.bond_term() else {
         return 0.0;
     };
     engine.state().broken[first_new..]

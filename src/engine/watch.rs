@@ -1,6 +1,6 @@
 //! The break watch: the few bonds the next break check has to measure.
 //!
-//! Stage 2 of the step ([`crate::integrate`]) asks which bonds are longer than `r_cut`
+//! Stage 2 of the step ([`crate::engine`]) asks which bonds are longer than `r_cut`
 //! after the drift. Measuring every bond costs a pass over the bond list and the positions
 //! each step. The bond stage measures every bond anyway, one stage earlier, so it lists
 //! the bonds that could reach `r_cut` by the next check, and that check measures only
@@ -30,8 +30,8 @@ pub struct BreakWatch {
     /// Indices into the bond list of the bonds longer than `r_cut − margin` at the last
     /// bond stage, ascending.
     bonds: Vec<u32>,
-    /// The margin of that listing (σ); `None` when there is no valid list (before the
-    /// first step, or after a bond stage that did not list).
+    /// The margin of that listing (σ); `None` before the first listing (the
+    /// fast kernel starts one at every bond stage of a scene whose bonds can break).
     margin: Option<f64>,
 }
 
@@ -47,11 +47,6 @@ impl BreakWatch {
         let floor = r_cut - margin;
         let above = if floor > 0.0 { floor * floor } else { -1.0 };
         (above, &mut self.bonds)
-    }
-
-    /// Forget the listing: the bond list changed order or no stage listed.
-    pub fn forget(&mut self) {
-        self.margin = None;
     }
 
     /// The listed bonds, when they cover a check after a step whose largest drift is
@@ -75,8 +70,6 @@ mod tests {
         list.push(3);
         assert_eq!(w.covering(0.0199), Some(&[3u32][..]));
         assert!(w.covering(0.02).is_none(), "2m reaches the margin");
-        w.forget();
-        assert!(w.covering(0.0).is_none());
         assert_eq!(
             w.start(1.5, 1.0).0,
             -1.0,

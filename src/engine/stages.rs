@@ -1,0 +1,108 @@
+//! The specification: one velocity-Verlet step as the stage list of LAMMPS's
+//! `Verlet::run` (src/verlet.cpp) with `fix nve` and `fix bond/break`, one plain function
+//! per stage, each a single loop.
+//!
+//! | stage | LAMMPS | here |
+//! |---|---|---|
+//! | 1. initial integrate | `fix nve` `initial_integrate` | [`Engine::initial_integrate`]: `v += ½ dt F/m`, then `x += dt v`, particle by particle |
+//! | 2. post-integrate | `fix bond/break` `post_integrate` | [`Engine::break_check`]: every bond longer than `r_cut`; the rule picks which break; removal and booking |
+//! | 3. neighbour decision | `neighbor->decide()`, `neighbor->build()` | [`Engine::neighbor_decide`]: when a particle moved more than skin/2 since the last build, rebuild the list and regroup the bonds by its rows |
+//! | 4. force clear | `force_clear()` | [`Engine::force_clear`]: `F_i = 0` |
+//! | 5. contact | `pair->compute()` | [`Engine::contact_stage`]: the pairs of the neighbour list, row by row |
+//! | 6. bonds | `bond->compute()` | [`Engine::bond_stage`]: the bonds in bond-list order |
+//! | 7. final integrate | `fix nve` `final_integrate` | [`Engine::final_integrate`]: `v += ½ dt F/m` |
+//!
+//! The particles never move in memory here; the order in which each force is summed is
+//! the contract of [`crate::engine`], and no slot enters it.
+
+use nalgebra::Vector3;
+
+use super::{Engine, Tally};
+use crate::forces::{bond_forces, contact_forces, Potential};
+use crate::model::bond_rsq;
+
+impl Engine {
+    /// One step, stage by stage.
+    pub(super) fn step_by_stages(&mut self, tally: bool) -> Tally {
+        self.initial_integrate();
+        self.step += 1;
+        let breaks = self.break_check();
+        self.neighbor_decide();
+        self.force_clear();
+        let contact = self.contact_stage(tally);
+        let bond = self.bond_stage(tally);
+        self.final_integrate();
+        Tally {
+            breaks,
+            potential: tally.then_some(Potential { contact, bond }),
+        }
+    }
+
+    /// Stage 1: half kick `v += ½ dt F/m`, then drift `x += dt v`, particle by particle.
+    fn initial_integrate(&mut self) {
+        let (dtf, dt) = (0.5 * self.dt / self.sys.mass, self.dt);
+        let s = &mut self.sys;
+        for ((x, v), f) in s.pos.iter_mut().zip(s.vel.iter_mut()).zip(&s.force) {
+            *v += f * dtf;
+            *x += *v * dt;
+        }
+    }
+
+    /// Stage 2, `fix bond/break`: every bond with `rsq > r_cut²` at the new positions, in
+    /// bond order, is a candidate; the rule picks which break; those leave the bond list
+    /// (the rest keep their order) and are booked. Returns the number broken.
+    fn break_check(&mut self) -> usize {
+        let (Some(breaking), Some(bond)) = (self.breaking, self.bond) else {
+            return 0;
+        };
+        let cutsq = breaking.r_cut * breaking.r_cut;
+        let (s, candidates) = (&self.sys, &mut self.breaks.candidates);
+        candidates.clear();
+        for (k, &b) in s.bonds.iter().enumerate() {
+            let (_, rsq) = bond_rsq(&s.pos, b);
+            if rsq > cutsq {
+                candidates.push((k as u32, rsq));
+            }
+        }
+        self.break_candidates(breaking, &bond)
+    }
+
+    /// Stage 3: when some particle has moved more than skin/2 since the last build,
+    /// rebuild the neighbour list. A break needs no rebuild: bonded pairs are ordinary
+    /// pairs for the contact term.
+    fn neighbor_decide(&mut self) {
+        if self.nl.needs_rebuild(&self.sys.pos) {
+            self.build_list(None);
+        }
+    }
+
+    /// Stage 4: `F_i = 0` for every particle.
+    pub(super) fn force_clear(&mut self) {
+        self.sys.force.fill(Vector3::zeros());
+    }
+
+    /// Stage 5: contact forces over the neighbour list; the contact energy when `tally`
+    /// (0 otherwise).
+    pub(super) fn contact_stage(&mut self, tally: bool) -> f64 {
+        let s = &mut self.sys;
+        contact_forces(&self.contact, &self.nl, &s.pos, &mut s.force, tally)
+    }
+
+    /// Stage 6: bond forces in bond-list order; the bond energy when `tally` (0 otherwise,
+    /// and 0 without a bond term).
+    pub(super) fn bond_stage(&mut self, tally: bool) -> f64 {
+        let Some(bond) = self.bond else {
+            return 0.0;
+        };
+        let s = &mut self.sys;
+        bond_forces(&bond, &s.bonds, &s.pos, &mut s.force, tally)
+    }
+
+    /// Stage 7: half kick `v += ½ dt F/m` with the new forces.
+    pub(super) fn final_integrate(&mut self) {
+        let dtf = 0.5 * self.dt / self.sys.mass;
+        for (v, f) in self.sys.vel.iter_mut().zip(&self.sys.force) {
+            *v += f * dtf;
+        }
+    }
+}

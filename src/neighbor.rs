@@ -8,7 +8,7 @@
 //!
 //! **A bound on the displacements.** The displacement test reads every position at the
 //! build, each step. It cannot find a particle moved while the steps' largest drifts since
-//! the build, summed, stay below `skin / 2` (triangle inequality), so the fused kernel
+//! the build, summed, stay below `skin / 2` (triangle inequality), so the fast kernel
 //! feeds each step's largest drift to the list ([`NeighborList::add_drift`]) and skips the
 //! test while [`NeighborList::surely_valid_after`] says so: the same rebuilds, from fewer
 //! bytes read. The bound counts rounding too. A step moves a coordinate `x` to

@@ -96,6 +96,26 @@ fn the_honest_engine_passes_every_level_of_the_quick_suite() {
     for f in ["conformance.tsv", "conformance-l3.tsv", "conformance.png"] {
         assert!(out.join(f).is_file(), "{f}");
     }
+    // The stage list as the port: the same files, byte for byte, and the same verdicts.
+    let stages = scratch("honest-stages");
+    custom_port(dir, &stages, |s| {
+        s.run.kernel = hvi_dem::engine::Kernel::Stages;
+        Perturbation::None
+    });
+    let (_, cs) = read_suite(dir).unwrap();
+    let mut files = 0;
+    for c in &cs {
+        for (a, b) in c.run_dirs(&out).iter().zip(c.run_dirs(&stages)) {
+            for name in ["dump.lammpstrj", "energies.tsv", "bonds.tsv"] {
+                let (x, y) = (std::fs::read(a.join(name)), std::fs::read(b.join(name)));
+                assert!(x.unwrap() == y.unwrap(), "{}: {name} differs", c.name);
+                files += 1;
+            }
+        }
+    }
+    assert!(files > 20, "{files} files compared");
+    let rs = check(dir, &stages, &spec(Precision::F64)).unwrap();
+    assert_eq!(rs.failures(), 0, "{:#?}", rs.rows);
 }
 
 #[test]

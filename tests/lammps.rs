@@ -136,6 +136,12 @@ fn cross_check(name: &str) -> String {
     let mut failures = Vec::new();
     let mut summary = String::new();
 
+    // Both kernels: the stage list's frames, bonds, thermo and breaks are the fast
+    // kernel's, bit for bit (Debug prints every f64 so that it round-trips).
+    if format!("{:?}", r.hvi) != format!("{:?}", r.hvi_stages) {
+        failures.push("the stage list and the fast kernel differ".to_string());
+    }
+
     // Forces on identical positions.
     let forces = force_checks(&r);
     for ((fw, _), at) in forces.iter().zip(["step 0", "the last dump step"]) {

@@ -8,6 +8,7 @@ use std::fs;
 
 use folders::*;
 use hvi_dem::checkpoint;
+use hvi_dem::engine::Kernel;
 use hvi_dem::run::{resume, run, RunOptions};
 
 fn stop_at(step: u64) -> RunOptions {
@@ -39,9 +40,11 @@ fn split_runs_are_byte_identical_to_an_unbroken_one() {
     assert_eq!(s.bonds_broken, full.bonds_broken);
     assert!(!two.join("checkpoints").exists());
 
-    // Three legs, the second resumed through the DIR.partial name.
+    // Three legs with the stage list, the second resumed through the DIR.partial name.
     let three = dir.join("three");
-    run(&scene, &three, &stop_at(1)).unwrap();
+    let mut stages = scene.clone();
+    stages.run.kernel = Kernel::Stages;
+    run(&stages, &three, &stop_at(1)).unwrap();
     resume(&partial(&three), &stop_at(401)).unwrap();
     resume(&three, &RunOptions::default()).unwrap();
     assert_same_output(&dir.join("full"), &three);
@@ -196,7 +199,8 @@ fn survivor_steps(scene: &hvi_dem::scene::Scene) -> Vec<u64> {
 }
 
 /// Stop after every step K of `name` and resume: each resumed run must end byte-identical
-/// to the uninterrupted one (thermo, dump, final state, bonds, analysis). Two workers.
+/// to the uninterrupted one (thermo, dump, final state, bonds, analysis), which runs the
+/// fast kernel; half the split runs (K mod 4 = 0, 1) run the stage list. Two workers.
 fn resume_at_every_step(name: &str) {
     let dir = Scratch::folder(&format!("restart-every-{name}"));
     let scene = scene(&format!("{name}.toml"));
@@ -209,7 +213,11 @@ fn resume_at_every_step(name: &str) {
             s.spawn(move || {
                 for k in (1..steps).filter(|k| k % 2 == worker) {
                     let out = dir.join(format!("stop-{k}"));
-                    let s = run(scene, &out, &stop_at(k)).unwrap();
+                    let mut scene = scene.clone();
+                    if k % 4 < 2 {
+                        scene.run.kernel = Kernel::Stages;
+                    }
+                    let s = run(&scene, &out, &stop_at(k)).unwrap();
                     assert_eq!(s.steps_done, k);
                     resume(&out, &RunOptions::default())
                         .unwrap_or_else(|e| panic!("{name}: resume after step {k}: {e}"));

@@ -442,7 +442,10 @@ pub fn run_hvi(scene: &Scene) -> HviRun {
 pub struct Runs {
     pub scene: Scene,
     pub sys: System,
+    /// hvi-dem with the fast kernel (the scene's).
     pub hvi: HviRun,
+    /// hvi-dem with the stage list: the same bits as `hvi`, which the cross-check requires.
+    pub hvi_stages: HviRun,
     pub serial: LammpsRun,
     /// The second LAMMPS run, of [`envelope_mode`].
     pub envelope: LammpsRun,
@@ -467,10 +470,14 @@ pub fn runs(name: &str) -> Arc<Runs> {
         let serial = run_lammps(&scene, &sys, &base.join("serial"), Mode::Serial);
         let envelope = run_lammps(&scene, &sys, &base.join("envelope"), envelope_mode(name));
         let hvi = run_hvi(&scene);
+        let mut stages = scene.clone();
+        stages.run.kernel = hvi_dem::engine::Kernel::Stages;
+        let hvi_stages = run_hvi(&stages);
         Arc::new(Runs {
             scene,
             sys,
             hvi,
+            hvi_stages,
             serial,
             envelope,
         })

@@ -1,4 +1,6 @@
 //! What the run-folder tests share: scratch folders, reference runs, output comparison.
+// Each test binary that includes this module uses part of it.
+#![allow(dead_code)]
 
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -205,8 +205,8 @@ impl Checkpoint<'_> {
         }
         u64s(p, self.broken.len() as u64)?;
         for b in self.broken.iter() {
-            p.write_all(&b.bond.i.to_le_bytes())?;
-            p.write_all(&b.bond.j.to_le_bytes())?;
+            p.write_all(&b.ends[0].to_le_bytes())?;
+            p.write_all(&b.ends[1].to_le_bytes())?;
             u64s(p, b.step)?;
             f64s(p, b.length)?;
             f64s(p, b.energy)?;
@@ -245,12 +245,13 @@ impl Checkpoint<'_> {
         if let Some(b) = self
             .bonds
             .iter()
-            .chain(self.broken.iter().map(|b| &b.bond))
-            .find(|b| b.i as usize >= n || b.j as usize >= n)
+            .map(|b| [b.i, b.j])
+            .chain(self.broken.iter().map(|b| b.ends))
+            .find(|e| e.iter().any(|&k| k as usize >= n))
         {
             return Err(format!(
                 "inconsistent: bond ({}, {}) names a particle beyond {n}",
-                b.i, b.j
+                b[0], b[1]
             ));
         }
         if let Some(b) = self.bonds.iter().find(|b| b.i == b.j) {
@@ -384,10 +385,7 @@ impl<'a> Reader<'a> {
         let mut broken = Vec::with_capacity(nk);
         for _ in 0..nk {
             broken.push(BrokenBond {
-                bond: BondPair {
-                    i: self.u32()?,
-                    j: self.u32()?,
-                },
+                ends: [self.u32()?, self.u32()?],
                 step: self.u64()?,
                 length: self.f64()?,
                 energy: self.f64()?,
@@ -544,7 +542,7 @@ mod tests {
             at_build: vec![v(0.9), v(2.1)].into(),
             bonds: vec![BondPair { i: 0, j: 1 }].into(),
             broken: vec![BrokenBond {
-                bond: BondPair { i: 1, j: 0 },
+                ends: [1, 0],
                 step: 17,
                 length: 1.5000000000000002,
                 energy: 0.7,

@@ -31,6 +31,7 @@ pub mod engine;
 pub mod error;
 pub mod forces;
 pub mod io;
+pub mod lammps;
 pub mod ledger;
 pub mod model;
 pub mod neighbor;

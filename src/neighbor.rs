@@ -170,8 +170,7 @@ impl NeighborList {
         let b = &self.drift;
         let (s, n) = (b.sum + drift, (b.steps + 1) as f64);
         let u = 0.5 * f64::EPSILON;
-        let slack = 1e-9;
-        s + 4.0 * (n + 3.0) * u * (b.reach + s) + slack < 0.5 * self.skin
+        s + 4.0 * (n + 3.0) * u * (b.reach + s) + rounding_slack() < 0.5 * self.skin
     }
 
     /// The square of the displacement since the last build that calls for a rebuild,
@@ -329,6 +328,13 @@ impl NeighborList {
         }
         list.truncate(used);
     }
+}
+
+/// The slack (σ) by which the fast kernel's drift bounds (here and in the break watch)
+/// must clear their limits: far above the rounding of lengths (relative 10⁻¹⁶) and of
+/// drifts (10⁻¹⁴ σ at positions of 100 σ).
+pub fn rounding_slack() -> f64 {
+    1e-9
 }
 
 /// The displacement test of the neighbour decision: `|x − x0|² > limit`, with the

@@ -4,12 +4,13 @@ use nalgebra::Vector3;
 
 use crate::model::BondPair;
 
-/// A bond that broke: its ends as particle numbers (id − 1, whatever slots they occupy), the step it broke at, the energy `φ_b(r)` it
-/// carried off at its length `r` then, and its breaking defect (see
-/// [`crate::ledger::Ledger::defect`]).
+/// A bond that broke: the step it broke at, the energy `φ_b(r)` it carried off at its
+/// length `r` then, and its breaking defect (see [`crate::ledger::Ledger::defect`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BrokenBond {
-    pub bond: BondPair,
+    /// Its ends as particle numbers (id − 1, whatever slots they occupied), owner first;
+    /// unlike a [`BondPair`] of the bond list, which names slots.
+    pub ends: [u32; 2],
     pub step: u64,
     pub length: f64,
     pub energy: f64,

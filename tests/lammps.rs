@@ -20,7 +20,7 @@ use std::fmt::Write as _;
 
 use common::{inputs, runs, Runs, SCENES};
 use hvi_dem::compare::{bounds, compare, first_exit, horizon, table, Bound, Point};
-use hvi_dem::io::deck::{deck, DeckOptions};
+use hvi_dem::lammps::deck::{deck, DeckOptions};
 use hvi_dem::scene::Scene;
 
 /// Envelope factor. A 2-rank run differs from the serial one only in the summation order
@@ -341,7 +341,7 @@ fn a_lammps_data_file_becomes_the_same_body() {
     let scene = Scene::load(&inputs().join("block6/scene.toml")).unwrap();
     let sys = scene.build().unwrap();
     let d = deck(&scene, &sys, DeckOptions::default()).unwrap();
-    hvi_dem::io::deck::write_deck(&dir, &d).unwrap();
+    hvi_dem::lammps::deck::write_deck(&dir, &d).unwrap();
     let text = "name = \"from-data\"\n[run]\ndt = 0.002\nsteps = 10\n[[body]]\nname = \"block\"\nshape = { kind = \"lammps_data\", file = \"data.lammps\" }\n";
     std::fs::write(dir.join("scene.toml"), text).unwrap();
     let again = Scene::load(&dir.join("scene.toml"))

@@ -11,8 +11,8 @@ use std::collections::{BTreeSet, HashMap};
 use std::path::Path;
 
 use common::{read_local_bonds, run_in, Mode};
-use hvi_dem::io::deck::DeckOptions;
-use hvi_dem::io::native_deck::{native_deck, write_native_deck};
+use hvi_dem::lammps::deck::DeckOptions;
+use hvi_dem::lammps::native_deck::{native_deck, write_native_deck};
 use hvi_dem::scene::Scene;
 use hvi_dem::system::System;
 
@@ -308,7 +308,7 @@ fn the_native_deck_shares_the_data_decks_physics_and_output() {
         "kappa = 100.0\n[breaking]\nr_cut = 1.3",
     );
     let native = native_deck(&s).unwrap().input;
-    let data = hvi_dem::io::deck::deck(&s, &s.build().unwrap(), DeckOptions::default())
+    let data = hvi_dem::lammps::deck::deck(&s, &s.build().unwrap(), DeckOptions::default())
         .unwrap()
         .input;
     let from = |t: &str, at: &str| t[t.find(at).unwrap()..].to_string();

@@ -41,6 +41,8 @@ pub struct Impact {
     pub rear: f64,
     /// The axis passes through this point (the projectile's initial centre).
     pub origin: [f64; 3],
+    /// The lattice spacing `r_eq` (σ): the diameter a particle is drawn with.
+    pub spacing: f64,
 }
 
 impl Impact {
@@ -102,6 +104,7 @@ impl Impact {
             thickness,
             rear,
             origin: origin.into(),
+            spacing: scene.material.r_eq(),
         })
     }
 

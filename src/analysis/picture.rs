@@ -107,7 +107,7 @@ pub fn side_view(path: &Path, a: &Analysis, snap: &Snapshot, colour: Colour) -> 
         Colour::Speed => ramp(snap.vel[i].norm() / (SPEED_TOP * a.impact.v0)),
     };
     let d: Vec<f64> = snap.pos.iter().map(|p| p.dot(&depth_dir)).collect();
-    let radius = (0.5 * 1.122 * scale).max(1.0);
+    let radius = (0.5 * a.impact.spacing * scale).max(1.0);
     let order = visible(&h, &v, &d, (h0, v0), scale / radius);
 
     let mm_per_sigma = a.physical.map(|p| p.diameter_mm / a.impact.diameter);

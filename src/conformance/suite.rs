@@ -9,7 +9,7 @@ use super::cases::Case;
 use super::{CaseFile, Parameters, SuiteFile, FORMAT};
 use crate::error::Error;
 use crate::io::atomic;
-use crate::io::deck::{deck, write_deck, DeckOptions};
+use crate::lammps::deck::{deck, write_deck, DeckOptions};
 use crate::schedule::Schedule;
 
 /// The `case.toml` of `case`.

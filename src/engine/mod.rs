@@ -58,7 +58,7 @@ use serde::{Deserialize, Serialize};
 pub use fast::StageTimes;
 
 use crate::forces::Potential;
-use crate::model::{bond_rsq, Bond, BondPair, Breaking, Contact, Material, Nominations};
+use crate::model::{bond_rsq, Bond, Breaking, Contact, Material, Nominations};
 use crate::neighbor::NeighborList;
 use crate::system::{BrokenBond, Scratch, System};
 
@@ -309,10 +309,7 @@ impl Engine {
             let length = rsq.sqrt();
             let before = (d - (s.vel[b.i as usize] - s.vel[b.j as usize]) * self.dt).norm();
             s.broken.push(BrokenBond {
-                bond: BondPair {
-                    i: s.number(b.i as usize),
-                    j: s.number(b.j as usize),
-                },
+                ends: [s.number(b.i as usize), s.number(b.j as usize)],
                 step: self.step,
                 length,
                 energy: bond.energy(length),

@@ -18,10 +18,7 @@
 //! against rounding in the lengths (relative 10⁻¹⁶) and in the drift (10⁻¹⁴ σ at
 //! positions of 100 σ).
 
-/// Rounding slack in the drift test (σ), far above the rounding of lengths and drifts.
-fn slack() -> f64 {
-    1e-9
-}
+use crate::neighbor::rounding_slack as slack;
 
 /// The bonds that may be over-stretched at the next break check, listed by the last bond
 /// stage.

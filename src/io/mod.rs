@@ -1,11 +1,9 @@
 //! Files in and out: LAMMPS-style dumps, the thermo table, the run summary.
 
 pub mod atomic;
-pub mod deck;
 pub mod dump;
 pub mod input;
 pub mod lammps_data;
-pub mod native_deck;
 pub mod thermo;
 
 /// A float as the shortest text that reads back to the same `f64`: plain decimals for

@@ -23,7 +23,8 @@ pub enum BreakRule {
     /// Every over-stretched bond breaks at that check (the wording of Watson & Steinhauser, Materials 10(4):379, 2017).
     All,
     /// LAMMPS `fix bond/break`: each particle nominates its longest over-stretched bond
-    /// (the earlier one in bond order on a tie); a bond breaks only when both ends
+    /// (on a tie, the one met first in LAMMPS's order: by owner id, each owner's bonds in
+    /// their order); a bond breaks only when both ends
     /// nominated it, so at most one bond per particle breaks per check. The default,
     /// because it is the rule every result can be cross-checked against LAMMPS with.
     #[default]
@@ -31,7 +32,9 @@ pub enum BreakRule {
 }
 
 /// A bond, stored once, as LAMMPS stores it with `newton_bond on`: `i` is the particle
-/// named first on its `Bonds` line (the owner), `j` its partner. Indices are 0-based.
+/// named first on its `Bonds` line (the owner), `j` its partner. 0-based: in a
+/// [`crate::system::System`] the slots of its ends, in files their particle numbers
+/// (id − 1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct BondPair {
     pub i: u32,
@@ -50,9 +53,10 @@ pub struct Nominations {
 }
 
 impl BreakRule {
-    /// Indices (ascending, into `bonds`) of the bonds that break now, given candidate
-    /// bonds: `(bond index, squared length)` of every bond with `rsq > r_cut²`, in bond
-    /// order. `n` is the particle count.
+    /// Indices (into `bonds`) of the bonds that break now, in the candidates' order, given
+    /// the candidate bonds: `(bond index, squared length)` of every bond with
+    /// `rsq > r_cut²`, in the order LAMMPS walks them (by owner id, each owner's bonds in
+    /// their order; the engine sorts them so). `n` is the particle count.
     pub fn select(
         self,
         bonds: &[BondPair],

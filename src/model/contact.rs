@@ -37,10 +37,16 @@ pub struct Contact {
     cutsq: f64,
 }
 
+/// The minimum of the 4ε Lennard-Jones form for diameter `sigma`, `r_eq = 2^(1/6) σ`: the
+/// contact cutoff, the lattice spacing and the bond rest length.
+pub fn r_eq(sigma: f64) -> f64 {
+    2f64.powf(1.0 / 6.0) * sigma
+}
+
 impl Contact {
     /// Contact of strength `epsilon` (ε) and diameter `sigma` (σ), cut at 2^(1/6) σ.
     pub fn new(epsilon: f64, sigma: f64) -> Self {
-        let cut = 2f64.powf(1.0 / 6.0) * sigma;
+        let cut = r_eq(sigma);
         // LAMMPS's `PairLJCut::init_one` (src/pair_lj_cut.cpp), expression for expression:
         // `pow` (libm, as `powf` is) rather than repeated products, which round
         // differently for σ ≠ 1, and products taken left to right.

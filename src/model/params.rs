@@ -33,7 +33,7 @@ impl Default for Material {
 impl Material {
     /// Lattice spacing and bond rest length `r_eq = 2^(1/6) σ`.
     pub fn r_eq(&self) -> f64 {
-        2f64.powf(1.0 / 6.0) * self.sigma
+        super::contact::r_eq(self.sigma)
     }
 
     /// The contact term of this material.

@@ -9,8 +9,8 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use hvi_dem::compare::Run;
 use hvi_dem::engine::Engine;
-use hvi_dem::io::deck::{deck, write_deck, DeckOptions};
 use hvi_dem::io::dump::Frame;
+use hvi_dem::lammps::deck::{deck, write_deck, DeckOptions};
 use hvi_dem::ledger::Ledger;
 use hvi_dem::scene::Scene;
 use hvi_dem::schedule::Schedule;
@@ -210,7 +210,7 @@ pub fn run_lammps_edited(
     sys: &System,
     dir: &Path,
     mode: Mode,
-    edit: impl Fn(&mut hvi_dem::io::deck::Deck),
+    edit: impl Fn(&mut hvi_dem::lammps::deck::Deck),
 ) -> LammpsRun {
     let mut d =
         deck(scene, sys, DeckOptions { forces: true }).expect("the canonical scenes have decks");

@@ -214,7 +214,7 @@ pub fn break_defect(engine: &Engine, before: &[Vector3<f64>], first_new: usize) 
     engine.state().broken[first_new..]
         .iter()
         .map(|b| {
-            let (i, j) = (b.bond.i as usize, b.bond.j as usize);
+            let (i, j) = (b.ends[0] as usize, b.ends[1] as usize);
             let r_prev = (before[i] - before[j]).norm();
             0.5 * bond.kappa() * (b.length - bond.rest_length()) * (b.length - r_prev).abs()
         })

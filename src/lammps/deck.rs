@@ -2,7 +2,7 @@
 //!
 //! The deck integrates the same initial state with the same physics (see docs/lammps.md
 //! for the mapping line by line). Every float is written as the shortest text that reads
-//! back to the same `f64` ([`super::float`]), so LAMMPS starts from the very bits hvi-dem
+//! back to the same `f64` ([`crate::io::float`]), so LAMMPS starts from the very bits hvi-dem
 //! starts from. Atom `k` (0-based) of the system is LAMMPS atom id `k + 1`, its type and
 //! molecule id are its body number plus one, and bonds are listed in the system's bond
 //! order with the owner first: that is LAMMPS's storage order with `newton_bond on`, which
@@ -11,8 +11,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::float;
 use crate::error::Error;
+use crate::io::float;
 use crate::model::BreakRule;
 use crate::neighbor::bounds;
 use crate::scene::Scene;

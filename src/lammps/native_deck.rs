@@ -15,9 +15,9 @@ use super::deck::{
     box_bounds, expressible, output_lines, physics_lines, setting_lines, special_bonds_line,
     special_partners, special_room_lines, write_files, DeckOptions,
 };
-use super::float;
 use crate::build::{Carving, Keep, Shape};
 use crate::error::Error;
+use crate::io::float;
 use crate::scene::Scene;
 
 /// A native deck and what LAMMPS will build from it.

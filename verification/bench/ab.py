@@ -94,15 +94,17 @@ def main():
                 sys.exit("ab: the final dumps of A and B differ; pass --allow-different if the change is meant to")
             pair += 1
             r = {"loop": sb["loop_seconds"] / sa["loop_seconds"]}
-            r |= {s: sb["stage_seconds"][s] / max(sa["stage_seconds"][s], 1e-9) for s in STAGES}
+            # The stage list (kernel = "stages") times no stages: its stage_seconds is null.
+            if sa["stage_seconds"] and sb["stage_seconds"]:
+                r |= {s: sb["stage_seconds"][s] / max(sa["stage_seconds"][s], 1e-9) for s in STAGES}
             for k, v in r.items():
                 ratios[k].append(v)
             say(f"| {pair} | {sa['loop_seconds']:.2f} | {sb['loop_seconds']:.2f} | {r['loop']:.3f} | "
-                + " | ".join(f"{r[s]:.3f}" for s in STAGES) + " |")
+                + " | ".join(f"{r[s]:.3f}" if s in r else "—" for s in STAGES) + " |")
     say()
     say(f"median B/A over {pair} pairs (min–max): loop {statistics.median(ratios['loop']):.3f} "
         f"({min(ratios['loop']):.3f}–{max(ratios['loop']):.3f}); "
-        + "; ".join(f"{s} {statistics.median(ratios[s]):.3f}" for s in STAGES))
+        + "; ".join(f"{s} {statistics.median(ratios[s]):.3f}" for s in STAGES if ratios[s]))
     say("final dumps " + ("byte-identical" if len(digests) == 1 else "differ (--allow-different)"))
     (work / "ab.md").write_text("\n".join(report) + "\n")
     print(f"\nwritten {work / 'ab.md'}")

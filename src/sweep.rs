@@ -237,7 +237,8 @@ impl SweepSpec {
         })
     }
 
-    /// Every run: the product of the grid's lists and the seeds (seed fastest).
+    /// Every run: the product of the grid's lists and the seeds, in the order diameter,
+    /// t/D, v0, v0 in km/s, ε, κ, r_cut, travel, seed (the last fastest).
     pub fn points(&self) -> Result<Vec<Point>, Error> {
         let g = &self.grid;
         let axis = |v: &Option<Vec<f64>>| -> Vec<Option<f64>> {
@@ -246,36 +247,40 @@ impl SweepSpec {
                 Some(v) => v.iter().copied().map(Some).collect(),
             }
         };
+        let axes = [
+            &g.diameter,
+            &g.t_over_d,
+            &g.v0,
+            &g.v0_km_s,
+            &g.epsilon,
+            &g.kappa,
+            &g.r_cut,
+            &g.travel_d,
+        ]
+        .map(axis);
         let seeds = self.seed_axis()?;
-        let mut out = Vec::new();
-        for d in axis(&g.diameter) {
-            for t in axis(&g.t_over_d) {
-                for v in axis(&g.v0) {
-                    for vk in axis(&g.v0_km_s) {
-                        for e in axis(&g.epsilon) {
-                            for k in axis(&g.kappa) {
-                                for r in axis(&g.r_cut) {
-                                    for tr in axis(&g.travel_d) {
-                                        for &seed in &seeds {
-                                            out.push(Point {
-                                                t_over_d: t,
-                                                v0: v,
-                                                v0_km_s: vk,
-                                                epsilon: e,
-                                                kappa: k,
-                                                r_cut: r,
-                                                diameter: d,
-                                                travel_d: tr,
-                                                seed,
-                                            });
-                                        }
-                                    }
-                                }
-                            }
-                        }
-                    }
-                }
+        let runs = axes.iter().map(Vec::len).product::<usize>() * seeds.len();
+        let mut out = Vec::with_capacity(runs);
+        for n in 0..runs {
+            // `n` in mixed radix, the seed its last digit.
+            let (mut rest, seed) = (n / seeds.len(), seeds[n % seeds.len()]);
+            let mut value = [None; 8];
+            for (v, a) in value.iter_mut().zip(&axes).rev() {
+                *v = a[rest % a.len()];
+                rest /= a.len();
             }
+            let [diameter, t_over_d, v0, v0_km_s, epsilon, kappa, r_cut, travel_d] = value;
+            out.push(Point {
+                t_over_d,
+                v0,
+                v0_km_s,
+                epsilon,
+                kappa,
+                r_cut,
+                diameter,
+                travel_d,
+                seed,
+            });
         }
         Ok(out)
     }

@@ -54,15 +54,35 @@ impl Ledger {
         }
     }
 
-    /// Relative error of the total against a reference ledger: `|E − E₀| / |E₀|`.
-    pub fn relative_error(&self, reference: &Ledger) -> f64 {
-        (self.total - reference.total).abs() / reference.total.abs().max(f64::MIN_POSITIVE)
+    /// The energy a ledger error is measured against when `self` is the reference of a
+    /// scene of `particles` particles with contact strength `epsilon`:
+    /// `S = max(|E₀|, N·ε·2⁻²⁶)`, 2⁻²⁶ = √(2⁻⁵²) the square root of f64's machine epsilon.
+    ///
+    /// Every part of the ledger is ≥ 0 (kinetic, the shifted contact, the one-sided bond,
+    /// the broken bonds' energy), so the sum of their magnitudes is E₀ itself and gives no
+    /// larger scale. A scene at rest, a lone particle, a block at T = 0 has E₀ = 0 up to
+    /// the rounding of its contact terms at r_eq (≈ 10⁻¹⁶ ε a pair), where
+    /// `|E − E₀| / |E₀|` is a ratio of roundings. The floor, 1.5·10⁻⁸ ε a particle (the
+    /// kinetic energy of a particle at 1.7·10⁻⁴ σ/τ), sits eight orders of magnitude above
+    /// that rounding and far below any motion a scene is given to study: it decides only
+    /// where E₀ is rounding, and there an instability, growing geometrically, crosses it
+    /// soon after it leaves the rounding.
+    pub fn scale(&self, particles: usize, epsilon: f64) -> f64 {
+        let floor = particles as f64 * epsilon * f64::EPSILON.sqrt();
+        self.total.abs().max(floor)
     }
 
-    /// Relative error of `total − defect` against a reference ledger: what is left of
-    /// the error once the breaking defect is accounted for, O(dt²).
-    pub fn relative_error_less_defect(&self, reference: &Ledger) -> f64 {
+    /// Error of the total against a reference ledger, on the reference's scale `S`
+    /// ([`Ledger::scale`]): `|E − E₀| / S`, the relative error `|E − E₀| / |E₀|` wherever
+    /// `|E₀| ≥ S`'s floor.
+    pub fn relative_error(&self, reference: &Ledger, scale: f64) -> f64 {
+        (self.total - reference.total).abs() / scale
+    }
+
+    /// Error of `total − defect` against a reference ledger, on the same scale: what is
+    /// left of the error once the breaking defect is accounted for, O(dt²).
+    pub fn relative_error_less_defect(&self, reference: &Ledger, scale: f64) -> f64 {
         let (e, e0) = (self.total - self.defect, reference.total - reference.defect);
-        (e - e0).abs() / e0.abs().max(f64::MIN_POSITIVE)
+        (e - e0).abs() / scale
     }
 }

@@ -15,7 +15,7 @@ use hvi_dem::io::deck as lammps;
 use hvi_dem::io::native_deck::{native_deck, write_native_deck};
 use hvi_dem::run::{resume, run, run_folder, RunOptions, Summary};
 use hvi_dem::scene::{memory_estimate, Scene, DEFAULT_SCENE};
-use hvi_dem::stability::{effective_relative_speed, stability};
+use hvi_dem::stability::scene_stability;
 
 /// Large blocks on huge pages: see [`hvi_dem::alloc`].
 #[global_allocator]
@@ -393,10 +393,7 @@ fn cmd_scene(a: SceneArgs) -> Result<(), Error> {
 fn cmd_check(a: CheckArgs) -> Result<(), Error> {
     let scene = Scene::load(&a.scene)?;
     let sys = scene.build()?;
-    let st = stability(
-        &scene.material,
-        effective_relative_speed(&scene.material, &sys),
-    );
+    let st = scene_stability(&scene.material, &sys);
     let dt = scene.run.dt;
     say!(
         "scene {}: {} particles, {} bonds, {} bodies",
@@ -420,10 +417,13 @@ fn cmd_check(a: CheckArgs) -> Result<(), Error> {
         st.omega_bond,
         st.omega_contact
     );
+    say!("  ω_bond: {}", st.bond_source());
+    say!("  ω_contact: {}", st.contact_source());
     say!(
-        "dt = {dt}: hard bound {:.4e}, accuracy bound {:.4e} ({})",
+        "dt = {dt}: hard bound {:.4e}, accuracy bound {:.4e}, from the {} mode ({})",
         st.dt_hard,
         st.dt_accurate,
+        st.limit(),
         verdict(dt, &st)
     );
     say!(
@@ -456,7 +456,7 @@ fn report(s: &Summary, out: &Path) {
     say!("bonds broken: {} ({} left)", s.bonds_broken, s.bonds_final);
     say!(
         "relative ledger error: final {:.3e}, max {:.3e}",
-        s.last.relative_error(&s.initial),
+        s.last.relative_error(&s.initial, s.ledger_scale),
         s.max_relative_ledger_error
     );
     if let Some(u) = &s.units {

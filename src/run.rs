@@ -30,7 +30,7 @@ use crate::io::{dump, thermo};
 use crate::ledger::Ledger;
 use crate::scene::Scene;
 use crate::schedule::Schedule;
-use crate::stability::{effective_relative_speed, stability, Stability};
+use crate::stability::{scene_stability, Stability};
 use crate::system::System;
 
 /// How a run is carried out, beyond the scene.
@@ -66,8 +66,11 @@ pub struct Summary {
     pub dt: f64,
     pub initial: Ledger,
     pub last: Ledger,
-    /// Largest `|E − E₀| / |E₀|` over the thermo rows.
+    /// Largest `|E − E₀| / S` over the thermo rows, `S = ledger_scale`.
     pub max_relative_ledger_error: f64,
+    /// The energy the ledger error is measured against, [`Ledger::scale`]:
+    /// `max(|E₀|, N·ε·2⁻²⁶)`, |E₀| unless E₀ is rounding (a scene at rest) (ε).
+    pub ledger_scale: f64,
     pub stability: Stability,
     pub neighbor_builds: u64,
     /// Seconds per stage of the step, and writing output (of the last leg, when the run
@@ -117,19 +120,17 @@ impl Counts {
 pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Error> {
     stops_later(opts.stop_after, 0)?;
     let sys = scene.build()?;
-    let stab = stability(
-        &scene.material,
-        effective_relative_speed(&scene.material, &sys),
-    );
+    let stab = scene_stability(&scene.material, &sys);
     let dt = scene.run.dt;
     if dt > stab.dt_hard && !opts.force_dt {
         return Err(Error::field(
             "run.dt",
             format!(
-                "= {dt}: above the stability bound {:.3e} for relative speed {:.3} (ω_max = {:.1}); use dt ≤ {:.3e}, or --force-dt",
+                "= {dt}: above the stability bound {:.3e} for relative speed {:.3} (ω_max = {:.1}, the {} mode); use dt ≤ {:.3e}, or --force-dt",
                 stab.dt_hard,
                 stab.v_rel,
-                stab.omega_bond.max(stab.omega_contact),
+                stab.omega_max(),
+                stab.limit(),
                 stab.dt_accurate
             ),
         ));
@@ -140,11 +141,12 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
             stab.dt_hard
         );
     } else if dt > stab.dt_accurate {
-        let dtw = dt * stab.omega_bond.max(stab.omega_contact);
+        let dtw = dt * stab.omega_max();
         eprintln!(
-            "warning: run.dt = {dt} is above the accuracy bound {:.3e}; expect ledger errors up to (dt·ω_max)²/4 = {:.1e} of the internal energy",
+            "warning: run.dt = {dt} is above the accuracy bound {:.3e}; expect ledger errors of order (dt·ω_max)²/4 = {:.1e} of the internal energy (a blow-up above {})",
             stab.dt_accurate,
-            0.25 * dtw * dtw
+            0.25 * dtw * dtw,
+            (stab.ledger_tolerance(dt) * 1e3).round() / 1e3
         );
     }
     let staging = prepare_output(out, opts.overwrite)?;
@@ -159,6 +161,7 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
     };
     let (engine, potential) = Engine::new(sys, &scene.setup());
     let first = Ledger::of(&engine, potential);
+    let scale = first.scale(engine.state().len(), scene.material.epsilon);
     let mut files = Files {
         thermo: Stream::create(&staging.join("thermo.tsv"))?,
         dump: match job.schedule.dump_every {
@@ -169,7 +172,7 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
     atomic::write(&staging.join("scene.toml"), scene.to_toml().as_bytes())?;
     files.thermo.put(|w| {
         thermo::write_header(w)?;
-        thermo::write_row(w, &first, &first)
+        thermo::write_row(w, &first, &first, scale)
     })?;
     if let Some(d) = files.dump.as_mut().filter(|_| job.schedule.dump_at(0)) {
         d.put(|w| dump::write_frame(w, 0, engine.state()))?;
@@ -177,6 +180,7 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
     let progress = Progress {
         bonds_initial: engine.state().bonds.len(),
         first,
+        scale,
         last: first,
         max_err: 0.0,
         wall_before: 0.0,
@@ -213,6 +217,7 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<Summary, Error> {
     let progress = Progress {
         bonds_initial: ck.bonds_initial as usize,
         first: ck.first,
+        scale: ck.first.scale(engine.state().len(), scene.material.epsilon),
         last: ck.last,
         max_err: ck.max_err,
         wall_before: ck.wall_seconds,
@@ -271,10 +276,7 @@ fn tidy(staging: &Path, path: &Path) -> Result<(), Error> {
 /// continue bit-identically).
 fn restore(scene: &Scene, ck: &mut Checkpoint, shown: &str) -> Result<(Engine, Stability), Error> {
     let mut sys = scene.build()?;
-    let stab = stability(
-        &scene.material,
-        effective_relative_speed(&scene.material, &sys),
-    );
+    let stab = scene_stability(&scene.material, &sys);
     if sys.len() != ck.pos.len() || ck.step > scene.steps() {
         return Err(Error::Input(format!(
             "{shown}: holds {} particles at step {}, but its scene builds {} particles and runs {} steps; the checkpoint does not belong to this scene",
@@ -372,6 +374,8 @@ struct Job<'a> {
 struct Progress {
     bonds_initial: usize,
     first: Ledger,
+    /// The energy the ledger error is measured against: `first.scale(N, ε)`.
+    scale: f64,
     last: Ledger,
     max_err: f64,
     /// Wall seconds of earlier legs of the run.
@@ -422,7 +426,7 @@ impl Job<'_> {
             let done = engine.advance(step - engine.steps_taken(), check);
             let output_clock = Instant::now();
             if let Some(potential) = done.potential {
-                let sound = self.sound(&engine, potential, &p.first, step)?;
+                let sound = self.sound(&engine, potential, &p.first, p.scale, step)?;
                 self.write_step(&engine, &mut p, &mut files, &bar, step, sound)?;
             }
             if step.is_multiple_of(poll) {
@@ -460,22 +464,25 @@ impl Job<'_> {
     }
 
     /// The blow-up check of a step that writes output: a non-finite position, velocity
-    /// or force, or a relative ledger error `|E − E₀| / |E₀|` above 5 %, ends the run (and
-    /// removes its staging folder). Returns the ledger now and its relative error.
+    /// or force, or a ledger error `|E − E₀| / S` (S = `scale`, [`Ledger::scale`]: |E₀|
+    /// unless E₀ is rounding) above [`Stability::ledger_tolerance`] — ten times Verlet's
+    /// bounded error at this dt, within 0.05..100, and 0.05 above the hard bound — ends
+    /// the run (and removes its staging folder). Returns the ledger now and its error.
     fn sound(
         &self,
         engine: &Engine,
         potential: Potential,
         first: &Ledger,
+        scale: f64,
         step: u64,
     ) -> Result<(Ledger, f64), Error> {
         let (stab, dt) = (&self.stab, self.scene.run.dt);
-        let tolerance = 0.05;
+        let tolerance = stab.ledger_tolerance(dt);
         if let Some((id, what)) = engine.first_non_finite() {
             return Err(self.failed(blow_up(step, id, &format!("non-finite {what}"), stab, dt)));
         }
         let now = Ledger::of(engine, potential);
-        let err = now.relative_error(first);
+        let err = now.relative_error(first, scale);
         if !err.is_finite() || err > tolerance {
             let s = engine.state();
             let id =
@@ -489,7 +496,8 @@ impl Job<'_> {
                 step,
                 id,
                 &format!(
-                    "ledger error {err:.3e} above {tolerance} (largest force on this particle)"
+                    "ledger error {err:.3e} above {} (largest force on this particle)",
+                    (tolerance * 1e3).round() / 1e3
                 ),
                 stab,
                 dt,
@@ -512,10 +520,10 @@ impl Job<'_> {
         if self.schedule.thermo_at(step) {
             p.last = now;
             p.max_err = p.max_err.max(err);
-            let first = p.first;
+            let (first, scale) = (p.first, p.scale);
             files
                 .thermo
-                .put(|w| thermo::write_row(w, &now, &first))
+                .put(|w| thermo::write_row(w, &now, &first, scale))
                 .map_err(|e| self.kept(e, p, step))?;
             bar.set_message(format!(
                 "ledger ΔE/E {err:.2e}  bonds broken {}",
@@ -676,6 +684,7 @@ impl Job<'_> {
             initial: p.first,
             last: p.last,
             max_relative_ledger_error: p.max_err,
+            ledger_scale: p.scale,
             stability: self.stab,
             neighbor_builds: c.builds,
             stage_seconds: c.times,

@@ -70,6 +70,7 @@ fn isolated_impact_conserves_momentum_and_ledger() {
     let (mut engine, potential) = Engine::new(sys, &scene.setup());
     let first = Ledger::of(&engine, potential);
     let s = engine.state();
+    let scale = first.scale(s.len(), scene.material.epsilon);
     let p_scale: f64 = s.vel.iter().map(|v| v.norm()).sum::<f64>() * s.mass;
     let mut last = first;
     let mut worst_p: f64 = 0.0;
@@ -83,7 +84,7 @@ fn isolated_impact_conserves_momentum_and_ledger() {
                 .map(|k| (l.momentum[k] - first.momentum[k]).abs())
                 .fold(0.0, f64::max);
             worst_p = worst_p.max(dp / p_scale);
-            worst_e = worst_e.max(l.relative_error(&first));
+            worst_e = worst_e.max(l.relative_error(&first, scale));
         }
     }
     assert!(last.breaks > 100, "only {} breaks", last.breaks);
@@ -105,11 +106,12 @@ fn without_breaking_the_ledger_is_second_order() {
         let sys = scene.build().unwrap();
         let (mut engine, potential) = Engine::new(sys, &scene.setup());
         let first = Ledger::of(&engine, potential);
+        let scale = first.scale(engine.state().len(), scene.material.epsilon);
         let steps = (0.5 / dt).round() as u64;
         let mut worst: f64 = 0.0;
         for step in 1..=steps {
             if let Some(potential) = engine.step(step % 10 == 0).potential {
-                worst = worst.max(Ledger::of(&engine, potential).relative_error(&first));
+                worst = worst.max(Ledger::of(&engine, potential).relative_error(&first, scale));
             }
         }
         errs.push(worst);

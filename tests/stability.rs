@@ -8,7 +8,7 @@ use std::process::Command;
 use hvi_dem::error::Error;
 use hvi_dem::run::{run, RunOptions};
 use hvi_dem::scene::Scene;
-use hvi_dem::stability::{effective_relative_speed, stability};
+use hvi_dem::stability::scene_stability;
 
 /// Stiff: κ = 1e4 (ω_bond = 200/τ), a warm 6×6×3 plate hit by a 2×2×2 block at 20 σ/τ.
 fn stiff(dt: f64, steps: u64) -> String {
@@ -91,10 +91,7 @@ fn suggested(msg: &str) -> f64 {
 fn cycle(name: &str, make: fn(f64, u64) -> String, time: f64, ledger_tolerance: f64) {
     let probe = scene_at(make, 1.0, time);
     let sys = probe.build().unwrap();
-    let st = stability(
-        &probe.material,
-        effective_relative_speed(&probe.material, &sys),
-    );
+    let st = scene_stability(&probe.material, &sys);
     let big = 10.0 * st.dt_accurate;
     let out = out_dir(name);
     if out.exists() {
@@ -169,10 +166,7 @@ fn command_line_refuses_warns_and_stops() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let probe = scene_at(stiff, 1.0, STIFF_TIME);
-    let st = stability(
-        &probe.material,
-        effective_relative_speed(&probe.material, &probe.build().unwrap()),
-    );
+    let st = scene_stability(&probe.material, &probe.build().unwrap());
     let bin = env!("CARGO_BIN_EXE_hvi-dem");
     let write = |dt: f64| {
         let p = dir.join(format!("stiff-{dt:e}.toml"));
@@ -254,4 +248,172 @@ shape = { kind = "points", positions = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.8]], veloc
     let msg = run(&scene, &out, &opts(true)).unwrap_err().to_string();
     assert!(msg.starts_with("blow-up at step 3, particle "), "{msg}");
     assert!(!out.exists());
+}
+
+fn course_scene(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("docs/course/scenes")
+        .join(name)
+}
+
+/// Scenes whose energy is zero up to rounding run clean: the course's chain of 120 at
+/// rest, a lone particle at rest and one in flight, a 4×4×4 block at T = 0. Their error
+/// is measured against the scale N·ε·2⁻²⁶, not against an E₀ of rounding (the chain
+/// stopped at step 100 with |E − E₀|/|E₀| = 18). At an unstable dt, forced, the chain's
+/// rounding grows geometrically and is still caught as a blow-up.
+#[test]
+fn zero_energy_scenes_run_clean_and_still_blow_up_at_an_unstable_dt() {
+    let chain = Scene::load(&course_scene("chain.toml")).unwrap();
+    let still = |body: &str| {
+        Scene::from_toml(
+            &format!(
+                "name = \"still\"\nrun = {{ dt = 0.002, steps = 2000, thermo_every = 10 }}\n[[body]]\nname = \"b\"\n{body}\n"
+            ),
+            "test scene",
+        )
+        .unwrap()
+    };
+    let scenes = [
+        ("chain", chain.clone()),
+        ("lone", still("shape = { kind = \"points\", positions = [[0.0, 0.0, 0.0]] }")),
+        (
+            "flying",
+            still("shape = { kind = \"points\", positions = [[0.0, 0.0, 0.0]], velocities = [[1.0, 0.0, 0.0]] }"),
+        ),
+        ("block", still("shape = { kind = \"block\", nx = 4, ny = 4, nz = 4 }")),
+    ];
+    for (name, scene) in scenes {
+        let out = out_dir(&format!("still-{name}"));
+        let s = run(&scene, &out, &opts(false)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let floor = s.particles as f64 * scene.material.epsilon * 2f64.powi(-26);
+        eprintln!(
+            "{name}: E₀ = {:.3e}, scale {:.3e}, max ledger error {:.3e}",
+            s.initial.total, s.ledger_scale, s.max_relative_ledger_error
+        );
+        assert!(s.complete, "{name}");
+        assert_eq!(s.ledger_scale, s.initial.total.abs().max(floor), "{name}");
+        assert!(s.max_relative_ledger_error < 1e-6, "{name}: {s:?}");
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+
+    let mut unstable = chain;
+    unstable.run.dt = 0.15;
+    let out = out_dir("still-unstable");
+    let msg = run(&unstable, &out, &opts(true)).unwrap_err().to_string();
+    assert!(msg.starts_with("blow-up at step "), "{msg}");
+    assert!(
+        msg.contains("ledger error") || msg.contains("non-finite"),
+        "{msg}"
+    );
+    assert!(!out.exists());
+}
+
+/// A bonded pair has its own modes: launched apart at 2 σ/τ (the course's
+/// bonded-pair.toml) its contact mode is sqrt(2φ_c''(r_min)/m) = 30.2/τ, hard bound
+/// 0.0662 (the lattice's 2·sqrt(φ_c''/m) gave 0.0468), and dt = 0.05 between the two runs
+/// to the end, its ledger error bounded near 0.26 (it stopped at 0.21 above 0.05);
+/// stretched 0.02 σ at rest its bond mode sqrt(2κ/m) = 14.14/τ sets the hard bound
+/// 0.1414 (the lattice's 2·sqrt(κ/m) gave 0.1), and dt = 0.12 between them runs. Above
+/// the pair's own bound `run` refuses, and forced it blows up.
+#[test]
+fn a_bonded_pair_runs_between_its_own_bound_and_the_lattices() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("stability-pair");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let bin = env!("CARGO_BIN_EXE_hvi-dem");
+    let launched = std::fs::read_to_string(course_scene("bonded-pair.toml")).unwrap();
+    let a = 0.5 * 2f64.powf(1.0 / 6.0) + 0.01;
+    let stretched = format!(
+        "name = \"stretched\"\n[material]\nkappa = 100.0\n[run]\ndt = 0.0002\nsteps = 3000\nthermo_every = 10\n[[body]]\nname = \"pair\"\nshape = {{ kind = \"points\", positions = [[{}, 0.0, 0.0], [{a}, 0.0, 0.0]], bonds = [[0, 1]] }}\n",
+        -a
+    );
+    let write = |text: &str, name: &str, dt: f64| {
+        let p = dir.join(format!("{name}-{dt}.toml"));
+        let steps = (20.0 / dt).round() as u64;
+        let text = text
+            .replace("dt = 0.0002", &format!("dt = {dt}"))
+            .replace("steps = 3000", &format!("steps = {steps}"));
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let cli = |args: &[&std::ffi::OsStr]| {
+        let o = Command::new(bin).args(args).output().unwrap();
+        let text =
+            String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr);
+        (o.status.code(), text)
+    };
+    let out = dir.join("out");
+    for (toml, name, between, above, hard, mode, source) in [
+        (
+            &launched,
+            "launched",
+            0.05,
+            0.07,
+            "6.6227e-2",
+            "contact",
+            "the lone pair at r_min",
+        ),
+        (
+            &stretched,
+            "stretched",
+            0.12,
+            0.15,
+            "1.4142e-1",
+            "bond",
+            "a bonded pair, sqrt(2κ/m)",
+        ),
+    ] {
+        let scene = write(toml, name, between);
+        let (code, text) = cli(&["check".as_ref(), scene.as_os_str()]);
+        assert_eq!(code, Some(0), "{text}");
+        assert!(
+            text.contains(&format!("hard bound {hard}"))
+                && text.contains(&format!("from the {mode} mode"))
+                && text.contains(source)
+                && text.contains("stable, above the accuracy bound"),
+            "{name}: {text}"
+        );
+        let run_args = |scene: &Path, force_dt: bool| {
+            let mut v: Vec<&std::ffi::OsStr> = vec![
+                "run".as_ref(),
+                scene.as_os_str(),
+                "--out".as_ref(),
+                out.as_os_str(),
+                "--force".as_ref(),
+            ];
+            if force_dt {
+                v.push("--force-dt".as_ref());
+            }
+            cli(&v)
+        };
+        let (code, text) = run_args(&scene, false);
+        assert_eq!(code, Some(0), "{name} at dt = {between}: {text}");
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        let err = summary["max_relative_ledger_error"].as_f64().unwrap();
+        eprintln!("{name} at dt = {between}: max ledger error {err:.3e}");
+        assert!(
+            summary["complete"].as_bool().unwrap() && err < 1.0,
+            "{name}: {err}"
+        );
+
+        let scene = write(toml, name, above);
+        let (code, text) = run_args(&scene, false);
+        assert_eq!(code, Some(2), "{name} at dt = {above}: {text}");
+        assert!(
+            text.starts_with("error: run.dt") && text.contains(&format!("the {mode} mode")),
+            "{text}"
+        );
+        let (code, text) = run_args(&scene, true);
+        assert_eq!(code, Some(1), "{name} at dt = {above}, forced: {text}");
+        assert!(
+            text.lines()
+                .last()
+                .unwrap_or("")
+                .starts_with("error: blow-up at step "),
+            "{text}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -11,7 +11,7 @@ use hvi_dem::model::Material;
 use hvi_dem::plot::{Chart, Line, PALETTE};
 use hvi_dem::run::{run, RunOptions, Summary};
 use hvi_dem::scene::Scene;
-use hvi_dem::stability::stability;
+use hvi_dem::stability::{scene_stability, stability};
 
 /// What a chapter's experiment gives: named numbers and a figure.
 pub struct Lab {
@@ -445,20 +445,22 @@ fn neighbours(scratch: &Path) -> Lab {
 }
 
 fn time_step() -> Lab {
-    let m = Scene::default_scene().material;
+    let default = Scene::default_scene();
+    let m = default.material;
+    let st = scene_stability(&m, &default.build().unwrap());
     let speeds: Vec<f64> = (1..=60).map(|k| 0.25 * k as f64).collect();
     let bound = |f: fn(&hvi_dem::stability::Stability) -> f64| {
         speeds
             .iter()
-            .map(|&v| (v, f(&stability(&m, v))))
+            .map(|&v| (v, f(&stability(&m, v, st.bond, st.contact_eigenvalue))))
             .collect::<Vec<_>>()
     };
-    let default = Scene::default_scene();
-    let sys = default.build().unwrap();
-    let v = hvi_dem::stability::effective_relative_speed(&m, &sys);
-    let st = stability(&m, v);
+    let v = st.v_rel;
     let mut ch = chart(
-        "dt bounds against the relative speed of the fastest pair (κ = 100)",
+        &format!(
+            "dt bounds of the default scene against the relative speed of the fastest pair (κ = {})",
+            m.kappa
+        ),
         "v_rel (σ/τ)",
         "dt (τ)",
         vec![

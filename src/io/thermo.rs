@@ -6,9 +6,11 @@ use super::float;
 use crate::ledger::Ledger;
 
 /// Column names of the thermo table, in order. Energies in ε, time in τ, momentum in
-/// m σ/τ; `rel_error` is `|E − E₀| / |E₀|` of the ledger total, `defect` the breaking
-/// defect summed over the breaks so far, and `rel_error_less_defect` the relative error of
-/// `total − defect`, which closes to O(dt²) with breaking on.
+/// m σ/τ; `rel_error` is `|E − E₀| / S` of the ledger total, S = max(|E₀|, N·ε·2⁻²⁶)
+/// ([`Ledger::scale`]: the relative error `|E − E₀| / |E₀|` except where E₀ is rounding,
+/// as in a scene at rest), `defect` the breaking defect summed over the breaks so far, and
+/// `rel_error_less_defect` the same error of `total − defect`, which closes to O(dt²) with
+/// breaking on.
 pub const COLUMNS: [&str; 15] = [
     "step",
     "time",
@@ -32,8 +34,13 @@ pub fn write_header(w: &mut impl Write) -> std::io::Result<()> {
     writeln!(w, "{}", COLUMNS.join("\t"))
 }
 
-/// Write one row for `l`, with its error relative to `first`.
-pub fn write_row(w: &mut impl Write, l: &Ledger, first: &Ledger) -> std::io::Result<()> {
+/// Write one row for `l`, with its error against `first` on the scale `scale`.
+pub fn write_row(
+    w: &mut impl Write,
+    l: &Ledger,
+    first: &Ledger,
+    scale: f64,
+) -> std::io::Result<()> {
     let cells = [
         l.step.to_string(),
         float(l.time),
@@ -42,9 +49,9 @@ pub fn write_row(w: &mut impl Write, l: &Ledger, first: &Ledger) -> std::io::Res
         float(l.bond),
         float(l.broken),
         float(l.total),
-        float(l.relative_error(first)),
+        float(l.relative_error(first, scale)),
         float(l.defect),
-        float(l.relative_error_less_defect(first)),
+        float(l.relative_error_less_defect(first, scale)),
         float(l.momentum[0]),
         float(l.momentum[1]),
         float(l.momentum[2]),

@@ -48,10 +48,11 @@ fn integrate(scene: &Scene, dt: f64, horizon: f64) -> (Vec<Vector3<f64>>, f64, u
     };
     let (mut e, potential) = Engine::new(sys, &setup);
     let first = Ledger::of(&e, potential);
+    let scale = first.scale(e.state().len(), scene.material.epsilon);
     let mut worst: f64 = 0.0;
     for _ in 0..steps {
         let potential = e.step(true).potential.unwrap();
-        worst = worst.max(Ledger::of(&e, potential).relative_error(&first));
+        worst = worst.max(Ledger::of(&e, potential).relative_error(&first, scale));
     }
     (e.into_sys().pos, worst, steps)
 }

@@ -8,7 +8,7 @@ use hvi_dem::integrate::{Engine, Setup};
 use hvi_dem::ledger::Ledger;
 use hvi_dem::model::{BreakRule, Breaking, Material};
 use hvi_dem::scene::{Body, RunSpec, Scene};
-use hvi_dem::stability::{effective_relative_speed, stability, Stability};
+use hvi_dem::stability::{scene_stability, Stability};
 use nalgebra::Vector3;
 use rand::Rng;
 
@@ -170,10 +170,7 @@ impl Case {
     pub fn engine(&self, breaking: bool) -> (Engine, Potential, Stability) {
         let scene = self.scene(breaking);
         let sys = scene.build().expect("generated scenes are valid");
-        let st = stability(
-            &scene.material,
-            effective_relative_speed(&scene.material, &sys),
-        );
+        let st = scene_stability(&scene.material, &sys);
         let dt = self.dt_frac * st.dt_accurate;
         let setup = Setup {
             dt,

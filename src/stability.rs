@@ -216,6 +216,11 @@ pub fn bond_mode(sys: &System) -> Mode {
     let axes = (0..3)
         .map(|a| laplacian_bound(sys.len(), along(a)))
         .fold(Mode::default(), Mode::larger);
+    // With every bond along an axis each axis graph is a subgraph of the bond graph, whose
+    // bound is then never the smaller.
+    if sys.bonds.iter().all(|&b| weights(b).1) {
+        return axes;
+    }
     let blind = laplacian_bound(sys.len(), sys.bonds.iter().map(|b| (b.i, b.j, 1.0, true)));
     if blind.eigenvalue < axes.eigenvalue {
         // Exact only when its mode is a lone pair's: a longer chain may be bent.

@@ -112,9 +112,11 @@ impl Stability {
     /// Below the hard bound a harmonic mode keeps its energy within `r/(1 − r)` of its
     /// start (the largest deviation, from a start at its rest point; 0.023 at the accuracy
     /// bound `dt·ω_max = 0.3`, 1 at `dt = 0.1` for the bonded pair of κ = 100). The
-    /// one-sided bond's kink at r_eq and the contact's anharmonicity raise that: a bonded
-    /// pair, stretched or launched, scanned over `dt·ω_max` up to 1.5 keeps bounded errors
-    /// up to 9 times it, hence the factor 10. The 0.05 floor is the check at small dt
+    /// one-sided bond's kink at r_eq and the contact's anharmonicity raise that: the
+    /// relative coordinate of a bonded pair (κ = 100), stretched up to 0.07 σ or launched
+    /// at up to 3 σ/τ, integrated at `dt·ω_max` = 0.02 … 1.54 (847 runs), stays within 9.1
+    /// times it but for one resonance (23 times, an error of 10.9, at 1.14) and three runs
+    /// that run away; hence the factor 10. The 0.05 floor is the check at small dt
     /// (`dt·ω_max ≤ 0.14`); the cap 100 stops any run whose energy has grown by two orders
     /// of magnitude, whatever dt. A blow-up grows geometrically and crosses T within steps.
     pub fn ledger_tolerance(&self, dt: f64) -> f64 {
@@ -263,8 +265,10 @@ fn root(parent: &mut [u32], mut v: u32) -> u32 {
 ///   and the bound below; exact at equal weights, and when every edge is also marked
 ///   `exact` (its term is the network's own) the mode's `chain` is L;
 /// - for any component, `max over edges of (d_i + d_j)`, the weighted degrees of its two
-///   ends (Anderson & Morley 1985: the Laplacian is ≤ the signless one, `BᵀWB`, whose
-///   nonzero spectrum is that of `W^½BBᵀW^½`, similar to `BBᵀW` with these row sums).
+///   ends (Anderson & Morley 1985): the Laplacian `BᵀWB`, B the signed edge–vertex
+///   incidence matrix, has λ_max at most that of the signless `|B|ᵀW|B|`, whose nonzero
+///   spectrum is that of `W^½|B||B|ᵀW^½`, similar to the nonnegative `|B||B|ᵀW`, whose row
+///   of edge (i, j) sums to `d_i + d_j`.
 fn laplacian_bound(n: usize, edges: impl Iterator<Item = (u32, u32, f64, bool)> + Clone) -> Mode {
     let mut parent: Vec<u32> = (0..n as u32).collect();
     let mut degree = vec![0.0f64; n];

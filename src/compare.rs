@@ -309,6 +309,43 @@ pub fn plot_png(path: &Path, series: &[Series]) -> Result<(i32, i32), Error> {
     Ok((d0, d1))
 }
 
+/// Write a comparison into `dir`: `compare.tsv` (`table`) and `compare.png`, the
+/// differences `err` of run A against B and, given, `env` of B against its envelope run,
+/// on a log scale; returns the line that says what was written and how to read the plot.
+pub fn write_report(
+    dir: &Path,
+    table: &str,
+    err: &[Point],
+    env: Option<&[Point]>,
+) -> Result<String, Error> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let p = dir.join("compare.tsv");
+    crate::io::atomic::write(&p, table.as_bytes())?;
+    let series = |f: fn(&Point) -> f64, pts: &[Point]| -> Vec<(u64, f64)> {
+        pts.iter().map(|p| (p.step, f(p))).collect()
+    };
+    let mut lines = vec![
+        (series(|p| p.dx, err), [200, 30, 30], "|Δx| A–B"),
+        (series(|p| p.dv, err), [240, 150, 30], "|Δv| A–B"),
+    ];
+    if let Some(env) = env {
+        lines.push((series(|p| p.dx, env), [30, 60, 200], "|Δx| B–envelope"));
+        lines.push((series(|p| p.dv, env), [60, 180, 220], "|Δv| B–envelope"));
+    }
+    let refs: Vec<Series> = lines
+        .iter()
+        .map(|(s, c, l)| (s.as_slice(), *c, *l))
+        .collect();
+    let png = dir.join("compare.png");
+    let (d0, d1) = plot_png(&png, &refs)?;
+    let last = err.last().map_or(0, |p| p.step);
+    Ok(format!(
+        "wrote {} and {}: log y from 1e{d0} to 1e{d1} (grey line per decade), x = step 0..{last}; red |Δx| A–B, orange |Δv| A–B, blue |Δx| B–envelope, cyan |Δv| B–envelope",
+        p.display(),
+        png.display(),
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

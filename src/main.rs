@@ -431,7 +431,7 @@ fn cmd_check(a: CheckArgs) -> Result<(), Error> {
         st.dt_hard,
         st.dt_accurate,
         st.limit(),
-        verdict(dt, &st)
+        st.verdict(dt).describe()
     );
     say!(
         "steps: {} (simulated time {} τ)",
@@ -532,7 +532,7 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
     let table = compare::table(&err, env.as_deref().map(|e| (e, &bound)), dt);
     let last = err.last().expect("compare returns at least one point");
     let written = match &a.out {
-        Some(dir) => Some(write_comparison(dir, &table, &err, env.as_deref())?),
+        Some(dir) => Some(compare::write_report(dir, &table, &err, env.as_deref())?),
         None => None,
     };
     write_stdout(format_args!("{table}"));
@@ -570,40 +570,6 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
 
 /// Write the comparison's table (`compare.tsv`) and plot (`compare.png`) into `dir`;
 /// returns the line that says what they hold.
-fn write_comparison(
-    dir: &Path,
-    table: &str,
-    err: &[compare::Point],
-    env: Option<&[compare::Point]>,
-) -> Result<String, Error> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let p = dir.join("compare.tsv");
-    hvi_dem::io::atomic::write(&p, table.as_bytes())?;
-    let series = |f: fn(&compare::Point) -> f64, pts: &[compare::Point]| -> Vec<(u64, f64)> {
-        pts.iter().map(|p| (p.step, f(p))).collect()
-    };
-    let mut lines = vec![
-        (series(|p| p.dx, err), [200, 30, 30], "|Δx| A–B"),
-        (series(|p| p.dv, err), [240, 150, 30], "|Δv| A–B"),
-    ];
-    if let Some(env) = env {
-        lines.push((series(|p| p.dx, env), [30, 60, 200], "|Δx| B–envelope"));
-        lines.push((series(|p| p.dv, env), [60, 180, 220], "|Δv| B–envelope"));
-    }
-    let refs: Vec<compare::Series> = lines
-        .iter()
-        .map(|(s, c, l)| (s.as_slice(), *c, *l))
-        .collect();
-    let png = dir.join("compare.png");
-    let (d0, d1) = compare::plot_png(&png, &refs)?;
-    let last = err.last().map_or(0, |p| p.step);
-    Ok(format!(
-        "wrote {} and {}: log y from 1e{d0} to 1e{d1} (grey line per decade), x = step 0..{last}; red |Δx| A–B, orange |Δv| A–B, blue |Δx| B–envelope, cyan |Δv| B–envelope",
-        p.display(),
-        png.display(),
-    ))
-}
-
 fn cmd_conformance(a: ConformanceArgs) -> Result<(), Error> {
     use hvi_dem::conformance::{cases, check, levels::BoundSpec, port, suite};
     let started = std::time::Instant::now();
@@ -686,16 +652,6 @@ fn cmd_conformance(a: ConformanceArgs) -> Result<(), Error> {
         }
     }
     Ok(())
-}
-
-fn verdict(dt: f64, st: &hvi_dem::stability::Stability) -> &'static str {
-    if dt > st.dt_hard {
-        "UNSTABLE: run refuses it"
-    } else if dt > st.dt_accurate {
-        "stable, above the accuracy bound"
-    } else {
-        "ok"
-    }
 }
 
 fn load(path: Option<&Path>) -> Result<Scene, Error> {

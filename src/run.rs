@@ -30,7 +30,7 @@ use crate::io::{dump, thermo};
 use crate::ledger::Ledger;
 use crate::scene::Scene;
 use crate::schedule::Schedule;
-use crate::stability::{scene_stability, Stability};
+use crate::stability::{scene_stability, DtVerdict, Stability};
 use crate::system::System;
 
 /// How a run is carried out, beyond the scene.
@@ -123,32 +123,34 @@ pub fn run(scene: &Scene, out: &Path, opts: &RunOptions) -> Result<Summary, Erro
     let sys = scene.build()?;
     let stab = scene_stability(&scene.material, &sys);
     let dt = scene.run.dt;
-    if dt > stab.dt_hard && !opts.force_dt {
-        return Err(Error::field(
-            "run.dt",
-            format!(
-                "= {dt}: above the stability bound {:.3e} for relative speed {:.3} (ω_max = {:.1}, the {} mode); use dt ≤ {:.3e}, or --force-dt",
-                stab.dt_hard,
-                stab.v_rel,
-                stab.omega_max(),
-                stab.limit(),
-                stab.dt_accurate
-            ),
-        ));
-    }
-    if dt > stab.dt_hard {
-        eprintln!(
+    match stab.verdict(dt) {
+        DtVerdict::Unstable if !opts.force_dt => {
+            return Err(Error::field(
+                "run.dt",
+                format!(
+                    "= {dt}: above the stability bound {:.3e} for relative speed {:.3} (ω_max = {:.1}, the {} mode); use dt ≤ {:.3e}, or --force-dt",
+                    stab.dt_hard,
+                    stab.v_rel,
+                    stab.omega_max(),
+                    stab.limit(),
+                    stab.dt_accurate
+                ),
+            ));
+        }
+        DtVerdict::Unstable => eprintln!(
             "warning: run.dt = {dt} is above the stability bound {:.3e} (forced); expect a blow-up",
             stab.dt_hard
-        );
-    } else if dt > stab.dt_accurate {
-        let dtw = dt * stab.omega_max();
-        eprintln!(
-            "warning: run.dt = {dt} is above the accuracy bound {:.3e}; expect ledger errors of order (dt·ω_max)²/4 = {:.1e} of the internal energy (a blow-up above {})",
-            stab.dt_accurate,
-            0.25 * dtw * dtw,
-            (stab.ledger_tolerance(dt) * 1e3).round() / 1e3
-        );
+        ),
+        DtVerdict::Inaccurate => {
+            let dtw = dt * stab.omega_max();
+            eprintln!(
+                "warning: run.dt = {dt} is above the accuracy bound {:.3e}; expect ledger errors of order (dt·ω_max)²/4 = {:.1e} of the internal energy (a blow-up above {})",
+                stab.dt_accurate,
+                0.25 * dtw * dtw,
+                (stab.ledger_tolerance(dt) * 1e3).round() / 1e3
+            );
+        }
+        DtVerdict::Accurate => {}
     }
     let staging = prepare_output(out, opts.overwrite)?;
     let started = Instant::now();

@@ -63,7 +63,40 @@ pub struct Mode {
     pub chain: Option<u32>,
 }
 
+/// How a time step stands against a scene's bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DtVerdict {
+    /// Below the accuracy bound.
+    Accurate,
+    /// Stable, above the accuracy bound: the ledger error grows as `(dt·ω_max)²`.
+    Inaccurate,
+    /// Above the hard bound: `run` refuses it unless forced.
+    Unstable,
+}
+
+impl DtVerdict {
+    /// The verdict in words, as `check` prints it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            DtVerdict::Accurate => "ok",
+            DtVerdict::Inaccurate => "stable, above the accuracy bound",
+            DtVerdict::Unstable => "UNSTABLE: run refuses it",
+        }
+    }
+}
+
 impl Stability {
+    /// Where `dt` stands: above `dt_hard` unstable, above `dt_accurate` inaccurate.
+    pub fn verdict(&self, dt: f64) -> DtVerdict {
+        if dt > self.dt_hard {
+            DtVerdict::Unstable
+        } else if dt > self.dt_accurate {
+            DtVerdict::Inaccurate
+        } else {
+            DtVerdict::Accurate
+        }
+    }
+
     /// `ω_max = max(ω_bond, ω_contact)` (1/τ).
     pub fn omega_max(&self) -> f64 {
         self.omega_bond.max(self.omega_contact)

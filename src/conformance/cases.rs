@@ -47,14 +47,180 @@ fn headon(name: &str, v: f64, dt: f64) -> Scene {
     scene(
         name,
         &format!(
-            "[material]\nkappa = 0.0\n[run]\ndt = {dt}\nsteps = 1000\nthermo_every = 10\ndump_every = 10\n[[body]]\nname = \"pair\"\nshape = {{ kind = \"points\", positions = [[-0.65, 0.0, 0.0], [0.65, 0.01, 0.0]], velocities = [[{v}, 0.0, 0.0], [{}, 0.0, 0.0]] }}\n",
+            r#"
+[material]
+kappa = 0.0
+[run]
+dt = {dt}
+steps = 1000
+thermo_every = 10
+dump_every = 10
+[[body]]
+name = "pair"
+[body.shape]
+kind = "points"
+positions = [[-0.65, 0.0, 0.0], [0.65, 0.01, 0.0]]
+velocities = [[{v}, 0.0, 0.0], [{}, 0.0, 0.0]]
+"#,
             -v
         ),
     )
 }
 
-const TRAJECTORY: &[&str] = &["L1", "L2"];
-const ENSEMBLE: &[&str] = &["L1", "L2", "L3"];
+/// A bonded pair released at 1.3 σ, slightly off axis and spinning.
+fn bonded_pair() -> Scene {
+    scene(
+        "bonded-pair",
+        r#"
+[material]
+kappa = 100.0
+[run]
+dt = 0.001
+steps = 4000
+thermo_every = 10
+dump_every = 20
+[[body]]
+name = "pair"
+[body.shape]
+kind = "points"
+positions = [[-0.65, 0.0, 0.0], [0.65, 0.0, 0.02]]
+velocities = [[0.0, 0.1, 0.0], [0.0, -0.1, 0.0]]
+bonds = [[0, 1]]
+"#,
+    )
+}
+
+/// A bonded pair at r_eq = 2^(1/6) σ pulled apart at 8 σ/τ, with breaking at 1.5 σ.
+fn bond_break() -> Scene {
+    scene(
+        "bond-break",
+        r#"
+[material]
+kappa = 100.0
+[breaking]
+r_cut = 1.5
+rule = "lammps"
+[run]
+dt = 0.001
+steps = 1000
+thermo_every = 10
+dump_every = 10
+[[body]]
+name = "pair"
+[body.shape]
+kind = "points"
+positions = [[-0.5612310241546865, 0.0, 0.0], [0.5612310241546865, 0.0, 0.0]]
+velocities = [[-4.0, 0.0, 0.0], [4.0, 0.0, 0.0]]
+bonds = [[0, 1]]
+"#,
+    )
+}
+
+/// Three particles bonded in a line at r_eq, the ends pulled apart symmetrically.
+fn chain3() -> Scene {
+    scene(
+        "chain3",
+        r#"
+[material]
+kappa = 100.0
+[breaking]
+r_cut = 1.5
+rule = "lammps"
+[run]
+dt = 0.001
+steps = 600
+thermo_every = 5
+dump_every = 5
+[[body]]
+name = "chain"
+[body.shape]
+kind = "points"
+positions = [[-1.122462048309373, 0.0, 0.0], [0.0, 0.0, 0.0], [1.122462048309373, 0.0, 0.0]]
+velocities = [[-4.0, 0.0, 0.0], [0.0, 0.0, 0.0], [4.0, 0.0, 0.0]]
+bonds = [[0, 1], [1, 2]]
+"#,
+    )
+}
+
+/// A centre bonded to four particles, two of them beyond r_cut at step 0, two flung
+/// outwards.
+fn star() -> Scene {
+    scene(
+        "star",
+        r#"
+[material]
+kappa = 100.0
+[breaking]
+r_cut = 1.5
+rule = "lammps"
+[run]
+dt = 0.001
+steps = 150
+thermo_every = 5
+dump_every = 5
+[[body]]
+name = "star"
+[body.shape]
+kind = "points"
+positions = [[0.0, 0.0, 0.0], [1.6, 0.0, 0.0], [0.0, 1.7, 0.0], [-1.2, 0.0, 0.0], [0.0, -1.2, 0.0]]
+velocities = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [-6.0, 0.1, 0.0], [0.2, -7.0, 0.0]]
+bonds = [[0, 1], [0, 2], [0, 3], [0, 4]]
+"#,
+    )
+}
+
+/// A thermal block of `n`³ particles at T = 0.05 with bond stiffness `kappa`, thermal
+/// seed `seed`, dt `dt`, 2000 steps, no breaking.
+fn block(name: &str, seed: u64, n: usize, kappa: f64, dt: f64) -> Scene {
+    scene(
+        name,
+        &format!(
+            r#"seed = {seed}
+[material]
+kappa = {kappa:?}
+[run]
+dt = {dt}
+steps = 2000
+thermo_every = 50
+dump_every = 50
+[[body]]
+name = "block"
+shape = {{ kind = "block", nx = {n}, ny = {n}, nz = {n} }}
+temperature = 0.05
+"#
+        ),
+    )
+}
+
+/// A sphere of 5 lattice spacings into a 12×12×3 plate at 8 σ/τ, with breaking.
+fn small_impact() -> Scene {
+    scene(
+        "small-impact",
+        r#"seed = 7
+[material]
+kappa = 100.0
+[breaking]
+r_cut = 1.5
+rule = "lammps"
+[run]
+dt = 0.002
+steps = 8000
+thermo_every = 20
+dump_every = 100
+checkpoint_every = 0
+[[body]]
+name = "plate"
+shape = { kind = "block", nx = 12, ny = 12, nz = 3 }
+temperature = 0.001
+[[body]]
+name = "projectile"
+shape = { kind = "sphere", diameter = 5.0 }
+center = [0.0, 0.0, 5.5]
+velocity = [0.0, 0.0, -8.0]
+temperature = 0.001
+"#,
+    )
+}
 
 /// Every case of the full suite, in order.
 pub fn all() -> Vec<Case> {
@@ -63,7 +229,14 @@ pub fn all() -> Vec<Case> {
         description,
         scene,
         members: 0,
-        levels: TRAJECTORY,
+        levels: &["L1", "L2"],
+    };
+    let members = |name, description, scene, members| Case {
+        name,
+        description,
+        scene,
+        members,
+        levels: &["L1", "L2", "L3"],
     };
     vec![
         single(
@@ -84,71 +257,48 @@ pub fn all() -> Vec<Case> {
         single(
             "bonded-pair",
             "a bonded pair released at 1.3 σ, oscillating across r_eq through both branches",
-            scene(
-                "bonded-pair",
-                "[material]\nkappa = 100.0\n[run]\ndt = 0.001\nsteps = 4000\nthermo_every = 10\ndump_every = 20\n[[body]]\nname = \"pair\"\nshape = { kind = \"points\", positions = [[-0.65, 0.0, 0.0], [0.65, 0.0, 0.02]], velocities = [[0.0, 0.1, 0.0], [0.0, -0.1, 0.0]], bonds = [[0, 1]] }\n",
-            ),
+            bonded_pair(),
         ),
         single(
             "bond-break",
             "a bond pulled apart at 8 σ/τ: one break",
-            scene(
-                "bond-break",
-                "[material]\nkappa = 100.0\n[breaking]\nr_cut = 1.5\nrule = \"lammps\"\n[run]\ndt = 0.001\nsteps = 1000\nthermo_every = 10\ndump_every = 10\n[[body]]\nname = \"pair\"\nshape = { kind = \"points\", positions = [[-0.5612310241546865, 0.0, 0.0], [0.5612310241546865, 0.0, 0.0]], velocities = [[-4.0, 0.0, 0.0], [4.0, 0.0, 0.0]], bonds = [[0, 1]] }\n",
-            ),
+            bond_break(),
         ),
         single(
             "chain3",
             "a 3-particle chain pulled apart symmetrically: two bonds of equal length pass r_cut on one step, the lammps rule breaks them on successive steps",
-            scene(
-                "chain3",
-                "[material]\nkappa = 100.0\n[breaking]\nr_cut = 1.5\nrule = \"lammps\"\n[run]\ndt = 0.001\nsteps = 600\nthermo_every = 5\ndump_every = 5\n[[body]]\nname = \"chain\"\nshape = { kind = \"points\", positions = [[-1.122462048309373, 0.0, 0.0], [0.0, 0.0, 0.0], [1.122462048309373, 0.0, 0.0]], velocities = [[-4.0, 0.0, 0.0], [0.0, 0.0, 0.0], [4.0, 0.0, 0.0]], bonds = [[0, 1], [1, 2]] }\n",
-            ),
+            chain3(),
         ),
         single(
             "star",
             "a star of four bonds, two over-stretched at step 0: the lammps rule lets one survive a step",
-            scene(
-                "star",
-                "[material]\nkappa = 100.0\n[breaking]\nr_cut = 1.5\nrule = \"lammps\"\n[run]\ndt = 0.001\nsteps = 150\nthermo_every = 5\ndump_every = 5\n[[body]]\nname = \"star\"\nshape = { kind = \"points\", positions = [[0.0, 0.0, 0.0], [1.6, 0.0, 0.0], [0.0, 1.7, 0.0], [-1.2, 0.0, 0.0], [0.0, -1.2, 0.0]], velocities = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [-6.0, 0.1, 0.0], [0.2, -7.0, 0.0]], bonds = [[0, 1], [0, 2], [0, 3], [0, 4]] }\n",
-            ),
+            star(),
         ),
         single(
             "thermal-block",
             "a thermal 6×6×6 block (216 particles, 540 bonds) at T = 0.05, no breaking",
-            scene(
-                "thermal-block",
-                "seed = 6\n[material]\nkappa = 100.0\n[run]\ndt = 0.002\nsteps = 2000\nthermo_every = 50\ndump_every = 50\n[[body]]\nname = \"block\"\nshape = { kind = \"block\", nx = 6, ny = 6, nz = 6 }\ntemperature = 0.05\n",
-            ),
+            block("thermal-block", 6, 6, 100.0, 0.002),
         ),
         single(
             "stiff",
             "a thermal 4×4×4 block with stiff bonds, κ = 1e4 (ω_bond = 200/τ)",
-            scene(
-                "stiff",
-                "seed = 4\n[material]\nkappa = 10000.0\n[run]\ndt = 0.001\nsteps = 2000\nthermo_every = 50\ndump_every = 50\n[[body]]\nname = \"block\"\nshape = { kind = \"block\", nx = 4, ny = 4, nz = 4 }\ntemperature = 0.05\n",
-            ),
+            block("stiff", 4, 4, 10000.0, 0.001),
         ),
-        Case {
-            name: "small-impact",
-            description: "a sphere of 5 lattice spacings into a 12×12×3 plate at 8 σ/τ with breaking; members differ in the thermal seed",
-            scene: scene(
-                "small-impact",
-                "seed = 7\n[material]\nkappa = 100.0\n[breaking]\nr_cut = 1.5\nrule = \"lammps\"\n[run]\ndt = 0.002\nsteps = 8000\nthermo_every = 20\ndump_every = 100\ncheckpoint_every = 0\n[[body]]\nname = \"plate\"\nshape = { kind = \"block\", nx = 12, ny = 12, nz = 3 }\ntemperature = 0.001\n[[body]]\nname = \"projectile\"\nshape = { kind = \"sphere\", diameter = 5.0 }\ncenter = [0.0, 0.0, 5.5]\nvelocity = [0.0, 0.0, -8.0]\ntemperature = 0.001\n",
-            ),
-            members: 40,
-            levels: ENSEMBLE,
-        },
-        Case {
-            name: "default-impact",
-            description: "the default scene (sphere into a plate at t/D = 0.41, 8.6 σ/τ); members differ in the thermal seed",
-            scene: Scene {
+        members(
+            "small-impact",
+            "a sphere of 5 lattice spacings into a 12×12×3 plate at 8 σ/τ with breaking; members differ in the thermal seed",
+            small_impact(),
+            40,
+        ),
+        members(
+            "default-impact",
+            "the default scene (sphere into a plate at t/D = 0.41, 8.6 σ/τ); members differ in the thermal seed",
+            Scene {
                 name: "default-impact".into(),
                 ..Scene::default_scene()
             },
-            members: 8,
-            levels: ENSEMBLE,
-        },
+            8,
+        ),
     ]
 }
 

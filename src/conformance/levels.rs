@@ -183,16 +183,19 @@ fn ratio(a: f64, b: f64) -> f64 {
     }
 }
 
-/// The ratio of `p` to the bound at each judged step.
+/// The ratio of `p` to the bound at each judged step: the dump steps before the horizon,
+/// up to the first that `port` lacks.
 pub fn ratios(port: &[Point], bound: &Bound) -> Vec<(u64, f64, f64)> {
     port.iter()
+        .zip(&bound.steps)
         .zip(0..)
-        .take_while(|(p, _)| bound.horizon.is_none_or(|h| p.step < h))
-        .map(|(p, k)| (p.step, ratio(p.dx, bound.bx[k]), ratio(p.dv, bound.bv[k])))
+        .take_while(|((p, &s), _)| p.step == s && bound.horizon.is_none_or(|h| s < h))
+        .map(|((p, _), k)| (p.step, ratio(p.dx, bound.bx[k]), ratio(p.dv, bound.bv[k])))
         .collect()
 }
 
-/// Judge the port's divergence `port` (one point per dump step, as `bound.steps`).
+/// Judge the port's divergence `port` (one point per dump step, as `bound.steps`); a
+/// dump step before the horizon that `port` lacks fails it ("missing").
 pub fn judge(port: &[Point], bound: &Bound) -> Verdict {
     let r = ratios(port, bound);
     let mut v = Verdict {
@@ -213,6 +216,11 @@ pub fn judge(port: &[Point], bound: &Bound) -> Verdict {
             v.first_exit = Some((step, if rx > 1.0 { "position" } else { "velocity" }));
             v.pass = false;
         }
+    }
+    let unjudged = bound.steps.get(r.len()).copied();
+    if let Some(s) = unjudged.filter(|&s| bound.horizon.is_none_or(|h| s < h)) {
+        v.first_exit = v.first_exit.or(Some((s, "missing")));
+        v.pass = false;
     }
     v
 }

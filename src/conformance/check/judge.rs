@@ -167,8 +167,26 @@ pub(super) fn l3(
             reject,
         })
         .collect();
-    let row = l3_row(c, &tests, &skipped, alpha, horizon);
+    let not_finite = not_finite(port, reference);
+    let row = l3_row(c, &tests, &skipped, &not_finite, alpha, horizon);
     (row, tests)
+}
+
+/// Per scalar observable of hvi-dem's that is finite in all of hvi-dem's members, how
+/// many of the port's members have it infinite or NaN (only those with any): a port
+/// that blew up where hvi-dem did not fails L3, whatever its other members say.
+fn not_finite(port: &[Observables], reference: &[Observables]) -> Vec<(String, usize)> {
+    let count = |set: &[Observables], name: &str| {
+        set.iter()
+            .filter(|o| o.values.iter().any(|(n, x)| n == name && !x.is_finite()))
+            .count()
+    };
+    reference[0]
+        .values
+        .iter()
+        .map(|(name, _)| (name.clone(), count(port, name)))
+        .filter(|(name, k)| *k > 0 && count(reference, name) == 0)
+        .collect()
 }
 
 /// The finite values of observable `name` over the members of `set`; None when a member
@@ -218,34 +236,49 @@ fn smallest<'a>(tests: impl Iterator<Item = &'a Test>) -> Option<&'a Test> {
     tests.min_by(|a, b| a.p.total_cmp(&b.p))
 }
 
-/// The L3 row of case `c` from its tests after Holm, and what was left untested.
+/// The L3 row of case `c` from its tests after Holm, what was left untested and the
+/// observables the port has not finite (named first when any, else the rejected test
+/// of smallest p).
 fn l3_row(
     c: &CaseFile,
     tests: &[Test],
     skipped: &[String],
+    not_finite: &[(String, usize)],
     alpha: f64,
     horizon: Option<u64>,
 ) -> Row {
     let rejected = tests.iter().filter(|t| t.reject).count();
-    let first = smallest(tests.iter().filter(|t| t.reject)).map_or("-".into(), |t| {
-        format!("{} {} p = {:.2e}", t.observable, t.test, t.p)
-    });
+    let skipped: Vec<&str> = skipped
+        .iter()
+        .filter(|s| not_finite.iter().all(|(n, _)| n != *s))
+        .map(String::as_str)
+        .collect();
+    let blown: Vec<String> = not_finite
+        .iter()
+        .map(|(name, k)| format!("{name} not finite in {k} of {} members", c.members))
+        .collect();
+    let first = match blown.first() {
+        Some(b) => b.clone(),
+        None => smallest(tests.iter().filter(|t| t.reject)).map_or("-".into(), |t| {
+            format!("{} {} p = {:.2e}", t.observable, t.test, t.p)
+        }),
+    };
     let min = smallest(tests.iter());
     let m = tests.len().max(1);
     let d = stats::detectable(c.members, alpha, m, 0.8);
     Row {
         case: c.name.clone(),
         level: "L3",
-        verdict: if tests.is_empty() {
-            "n/a"
-        } else if rejected > 0 {
+        verdict: if !blown.is_empty() || rejected > 0 {
             "FAIL"
+        } else if tests.is_empty() {
+            "n/a"
         } else {
             "pass"
         },
         first,
         detail: format!(
-            "{} tests, {} members each, Holm at α = {alpha}; smallest p = {}; {rejected} rejected; detects a shift of means of {d:.2} standard deviations with power 0.8 ({:.0} members per ensemble for 1 sd); observables at steps {} and {} (trajectory horizon {}){}",
+            "{} tests, {} members each, Holm at α = {alpha}; smallest p = {}; {rejected} rejected; detects a shift of means of {d:.2} standard deviations with power 0.8 ({:.0} members per ensemble for 1 sd); observables at steps {} and {} (trajectory horizon {}){}{}",
             tests.len(),
             c.members,
             min.map_or("-".into(), |t| format!("{:.3e} ({} {})", t.p, t.observable, t.test)),
@@ -253,7 +286,340 @@ fn l3_row(
             mid_step(c),
             c.steps,
             horizon.map_or("beyond the run".into(), |h| format!("step {h}")),
-            if skipped.is_empty() { String::new() } else { format!("; not tested (missing in the port's files): {}", skipped.join(", ")) }
+            if skipped.is_empty() { String::new() } else { format!("; not tested (missing in the port's files): {}", skipped.join(", ")) },
+            if blown.is_empty() { String::new() } else { format!("; {}", blown.join(", ")) }
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::conformance::levels::BoundSpec;
+    use crate::conformance::{Parameters, Precision};
+
+    /// A case of 100 steps, dumps and thermo every 10, at `levels` with `members`.
+    fn case(levels: &[&str], members: usize) -> CaseFile {
+        CaseFile {
+            name: "c".into(),
+            description: "a case made by hand".into(),
+            dt: 0.001,
+            steps: 100,
+            thermo_every: 10,
+            dump_every: 10,
+            members,
+            levels: levels.iter().map(|l| l.to_string()).collect(),
+            rule: "lammps".into(),
+            parameters: Parameters {
+                epsilon: 1.0,
+                sigma: 1.0,
+                mass: 1.0,
+                kappa: 100.0,
+                skin: 0.3,
+                r_cut: None,
+            },
+        }
+    }
+
+    fn spec(precision: Precision) -> CheckSpec {
+        CheckSpec {
+            precision,
+            bound: BoundSpec::for_precision(precision),
+            alpha: 0.01,
+        }
+    }
+
+    /// A bound of 1e-9 (positions and velocities) at dump steps 0, 10, …, 100.
+    fn bound(horizon: Option<u64>) -> Bound {
+        let n = 11;
+        Bound {
+            steps: (0..n).map(|k| 10 * k).collect(),
+            bx: vec![1e-9; n as usize],
+            bv: vec![1e-9; n as usize],
+            ex: vec![1e-10; n as usize],
+            ev: vec![1e-10; n as usize],
+            horizon,
+        }
+    }
+
+    /// The port's divergence at every dump step of [`bound`]: half the bound, but
+    /// `(step, dx, dv)` where `odd` says.
+    fn err(odd: &[(u64, f64, f64)]) -> Vec<Point> {
+        (0..=10)
+            .map(|k| {
+                let step = 10 * k;
+                let (dx, dv) = odd
+                    .iter()
+                    .find(|o| o.0 == step)
+                    .map_or((0.5e-9, 0.5e-9), |o| (o.1, o.2));
+                Point {
+                    step,
+                    dx,
+                    dv,
+                    worst_x: 1,
+                    worst_v: 1,
+                }
+            })
+            .collect()
+    }
+
+    /// The verdict and first failure of the row at `level`.
+    fn row<'a>(rows: &'a [Row], level: &str) -> (&'a str, &'a str) {
+        let r = rows.iter().find(|r| r.level == level).expect("a row");
+        (r.verdict, r.first.as_str())
+    }
+
+    #[test]
+    fn a_port_inside_the_bound_passes_its_level_and_the_other_is_not_applicable() {
+        let c = case(&["L1", "L2"], 0);
+        let (rows, ratios) = trajectory(&c, &err(&[]), &bound(None), &spec(Precision::F64));
+        assert_eq!(row(&rows, "L1"), ("pass", "-"));
+        assert_eq!(row(&rows, "L2"), ("n/a", "-"));
+        assert!(rows[0].detail.contains("11 dump steps judged to step 100"));
+        assert_eq!(ratios.len(), 11);
+        assert!(ratios.iter().all(|r| r.1 == 0.5));
+        // at f32 the same divergence is judged at L2
+        let (rows, _) = trajectory(&c, &err(&[]), &bound(None), &spec(Precision::F32));
+        assert_eq!(row(&rows, "L1"), ("n/a", "-"));
+        assert_eq!(row(&rows, "L2"), ("pass", "-"));
+    }
+
+    #[test]
+    fn a_port_outside_the_bound_fails_at_its_first_exit() {
+        let c = case(&["L1", "L2"], 0);
+        let b = bound(None);
+        let f64_ = spec(Precision::F64);
+        let (rows, _) = trajectory(&c, &err(&[(30, 2e-9, 0.0), (60, 5e-9, 5e-9)]), &b, &f64_);
+        assert_eq!(row(&rows, "L1"), ("FAIL", "step 30 (position)"));
+        assert!(rows[0]
+            .detail
+            .contains("worst |Δ|/bound 5.000e0 at step 60"));
+        let (rows, _) = trajectory(&c, &err(&[(20, 0.0, 1.5e-9), (30, 2e-9, 0.0)]), &b, &f64_);
+        assert_eq!(row(&rows, "L1"), ("FAIL", "step 20 (velocity)"));
+        // exactly on the bound is inside it
+        let (rows, _) = trajectory(&c, &err(&[(20, 1e-9, 1e-9)]), &b, &f64_);
+        assert_eq!(row(&rows, "L1"), ("pass", "-"));
+    }
+
+    #[test]
+    fn exits_at_and_past_the_horizon_are_not_judged() {
+        let c = case(&["L1", "L2"], 0);
+        let far = err(&[(50, 1.0, 1.0), (90, 1.0, 1.0)]);
+        let (rows, ratios) = trajectory(&c, &far, &bound(Some(50)), &spec(Precision::F64));
+        assert_eq!(row(&rows, "L1"), ("pass", "-"));
+        assert!(rows[0]
+            .detail
+            .contains("horizon step 50 (t = 0.0500 τ); 5 dump steps judged to step 40"));
+        assert_eq!(ratios.last().map(|r| r.0), Some(40));
+        // one step before the horizon is judged
+        let near = err(&[(40, 1.0, 0.0)]);
+        let (rows, _) = trajectory(&c, &near, &bound(Some(50)), &spec(Precision::F64));
+        assert_eq!(row(&rows, "L1"), ("FAIL", "step 40 (position)"));
+    }
+
+    #[test]
+    fn a_nan_divergence_fails() {
+        let c = case(&["L1"], 0);
+        let s = spec(Precision::F64);
+        let (rows, _) = trajectory(&c, &err(&[(10, f64::NAN, 0.0)]), &bound(None), &s);
+        assert_eq!(row(&rows, "L1"), ("FAIL", "step 10 (position)"));
+        let (rows, _) = trajectory(&c, &err(&[(70, 0.0, f64::NAN)]), &bound(None), &s);
+        assert_eq!(row(&rows, "L1"), ("FAIL", "step 70 (velocity)"));
+        // against a zero bound (runs that agree bit for bit) zero divergence is
+        // agreement, not 0/0, and any other divergence is out
+        let mut zero = bound(None);
+        zero.bx = vec![0.0; 11];
+        let exact: Vec<(u64, f64, f64)> = (0..=10).map(|k| (10 * k, 0.0, 0.0)).collect();
+        let (rows, _) = trajectory(&c, &err(&exact), &zero, &s);
+        assert_eq!(row(&rows, "L1"), ("pass", "-"));
+        let tiny: Vec<_> = [(10, 1e-300, 0.0)].into_iter().chain(exact).collect();
+        let (rows, _) = trajectory(&c, &err(&tiny), &zero, &s);
+        assert_eq!(row(&rows, "L1"), ("FAIL", "step 10 (position)"));
+    }
+
+    #[test]
+    fn a_missing_dump_step_fails_and_the_steps_after_it_are_not_judged() {
+        let c = case(&["L1"], 0);
+        let s = spec(Precision::F64);
+        let mut gap = err(&[(60, 9.0, 9.0)]);
+        gap.remove(3);
+        let (rows, ratios) = trajectory(&c, &gap, &bound(None), &s);
+        assert_eq!(row(&rows, "L1"), ("FAIL", "step 30 (missing)"));
+        assert_eq!(ratios.len(), 3, "steps 0, 10, 20 only");
+        // the last step missing, and every step but 0
+        let short = err(&[]);
+        let (rows, _) = trajectory(&c, &short[..10], &bound(None), &s);
+        assert_eq!(row(&rows, "L1"), ("FAIL", "step 100 (missing)"));
+        let (rows, _) = trajectory(&c, &short[..1], &bound(None), &s);
+        assert_eq!(row(&rows, "L1"), ("FAIL", "step 10 (missing)"));
+        // an exit before the gap is the first failure
+        let mut both = err(&[(10, 2e-9, 0.0)]);
+        both.remove(5);
+        let (rows, _) = trajectory(&c, &both, &bound(None), &s);
+        assert_eq!(row(&rows, "L1"), ("FAIL", "step 10 (position)"));
+        // a gap past the horizon is not judged
+        let (rows, _) = trajectory(&c, &short[..5], &bound(Some(50)), &s);
+        assert_eq!(row(&rows, "L1"), ("pass", "-"));
+    }
+
+    #[test]
+    fn only_the_levels_a_case_has_get_rows() {
+        let c = case(&["L2"], 0);
+        let (rows, _) = trajectory(&c, &err(&[]), &bound(None), &spec(Precision::F64));
+        assert_eq!(rows.len(), 1);
+        assert_eq!(row(&rows, "L2"), ("n/a", "-"));
+        assert!(!has_l3(&c));
+        assert!(!has_l3(&case(&["L1", "L3"], 1)));
+        assert!(has_l3(&case(&["L1", "L3"], 2)));
+        assert!(!has_l3(&case(&["L1", "L2"], 12)));
+    }
+
+    /// An ensemble of `n` members with scalars "a" (uniform on [0, 1) plus `shift`) and
+    /// "b" (uniform on [0, 1)) and fragment sizes 1 to 5, drawn by golden-ratio and √2
+    /// sequences from `phase` (another phase: another draw of the same distribution).
+    fn ensemble(n: usize, shift: f64, phase: f64) -> Vec<Observables> {
+        (0..n)
+            .map(|k| {
+                let u = (phase + k as f64 * 0.618_033_988_749_895).fract();
+                let w = (phase + k as f64 * std::f64::consts::SQRT_2).fract();
+                Observables {
+                    values: vec![("a".into(), u + shift), ("b".into(), w)],
+                    sizes: vec![1.0 + (5.0 * u).floor(), 1.0 + (5.0 * w).floor()],
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn an_honest_ensemble_passes_l3() {
+        let c = case(&["L1", "L2", "L3"], 20);
+        let (row, tests) = l3(
+            &c,
+            &ensemble(20, 0.0, 0.37),
+            &ensemble(20, 0.0, 0.0),
+            0.01,
+            None,
+        );
+        assert_eq!((row.verdict, row.first.as_str()), ("pass", "-"));
+        let kinds: Vec<(&str, &str)> = tests
+            .iter()
+            .map(|t| (t.observable.as_str(), t.test))
+            .collect();
+        let want = [
+            ("a", "welch"),
+            ("a", "ks"),
+            ("b", "welch"),
+            ("b", "ks"),
+            ("fragment sizes (pooled)", "ks"),
+        ];
+        assert_eq!(kinds, want);
+        assert!(tests.iter().all(|t| !t.reject && t.p > 0.1), "{tests:?}");
+        assert!(row
+            .detail
+            .starts_with("5 tests, 20 members each, Holm at α = 0.01"));
+        assert!(!row.detail.contains("not tested"));
+    }
+
+    #[test]
+    fn a_shifted_ensemble_fails_l3_at_the_shifted_observable() {
+        let c = case(&["L1", "L2", "L3"], 20);
+        let reference = ensemble(20, 0.0, 0.0);
+        let (row, tests) = l3(&c, &ensemble(20, 1.0, 0.37), &reference, 0.01, None);
+        assert_eq!(row.verdict, "FAIL");
+        assert!(row.first.starts_with("a welch p = ") || row.first.starts_with("a ks p = "));
+        let rejected: Vec<(&str, &str)> = tests
+            .iter()
+            .filter(|t| t.reject)
+            .map(|t| (t.observable.as_str(), t.test))
+            .collect();
+        assert_eq!(rejected, [("a", "welch"), ("a", "ks")]);
+        // a shift of a third of a standard deviation is below what 20 members detect
+        let (row, _) = l3(&c, &ensemble(20, 0.1, 0.37), &reference, 0.01, None);
+        assert_eq!(row.verdict, "pass");
+    }
+
+    #[test]
+    fn a_port_member_with_a_nan_or_infinite_observable_fails_l3() {
+        let c = case(&["L1", "L2", "L3"], 20);
+        let reference = ensemble(20, 0.0, 0.0);
+        let mut port = ensemble(20, 0.0, 0.37);
+        port[3].values[0].1 = f64::NAN;
+        port[7].values[0].1 = f64::INFINITY;
+        let (row, tests) = l3(&c, &port, &reference, 0.01, None);
+        assert_eq!(
+            (row.verdict, row.first.as_str()),
+            ("FAIL", "a not finite in 2 of 20 members")
+        );
+        assert!(tests.iter().all(|t| !t.reject), "the finite members agree");
+        // every member NaN: nothing of "a" to test, and still a failure
+        for o in &mut port {
+            o.values[0].1 = f64::NAN;
+        }
+        let (row, _) = l3(&c, &port, &reference, 0.01, None);
+        assert_eq!(row.verdict, "FAIL");
+        assert!(!row.detail.contains("not tested"), "{}", row.detail);
+        // hvi-dem's ensemble not finite there too: the observable is not tested, no failure
+        let mut both = ensemble(20, 0.0, 0.0);
+        both[0].values[0].1 = f64::NAN;
+        let (row, _) = l3(&c, &ensemble(20, 0.0, 0.37), &both, 0.01, None);
+        assert_eq!(row.verdict, "pass");
+        let mut one = ensemble(20, 0.0, 0.37);
+        one[5].values[0].1 = f64::NAN;
+        let (row, _) = l3(&c, &one, &both, 0.01, None);
+        assert_eq!(row.verdict, "pass");
+    }
+
+    #[test]
+    fn observables_the_port_lacks_are_named_and_nothing_to_test_is_not_applicable() {
+        let c = case(&["L1", "L2", "L3"], 20);
+        let reference = ensemble(20, 0.0, 0.0);
+        let mut port = ensemble(20, 0.0, 0.37);
+        port[4].values.truncate(1);
+        let (row, tests) = l3(&c, &port, &reference, 0.01, None);
+        assert_eq!(row.verdict, "pass");
+        assert!(row
+            .detail
+            .ends_with("; not tested (missing in the port's files): b"));
+        assert_eq!(tests.len(), 3);
+        let empty = vec![Observables::default(); 20];
+        let (row, tests) = l3(&c, &empty, &reference, 0.01, None);
+        assert_eq!((row.verdict, tests.len()), ("n/a", 0));
+        assert!(row
+            .detail
+            .ends_with("not tested (missing in the port's files): a, b, fragment sizes"));
+    }
+
+    #[test]
+    fn energies_give_the_observables_at_the_middle_and_the_end_and_the_drift() {
+        let mut c = case(&["L1", "L2", "L3"], 2);
+        c.steps = 110; // the middle, 55, is no thermo step: 50 is taken
+        let e: Vec<Energies> = (0..=11)
+            .map(|k| Energies {
+                step: 10 * k,
+                kinetic: 10.0 - k as f64,
+                contact: -1.0,
+                bond: 0.5 * k as f64,
+                breaks: k as usize,
+            })
+            .collect();
+        let last = Frame {
+            step: 110,
+            ids: Vec::new(),
+            types: Vec::new(),
+            pos: Vec::new(),
+            vel: Vec::new(),
+        };
+        let o = observables(&Scene::default_scene(), &c, &last, Some(&e), None).unwrap();
+        let get = |n: &str| o.values.iter().find(|v| v.0 == n).map(|v| v.1);
+        assert_eq!(get("breaks@mid"), Some(5.0));
+        assert_eq!(get("kinetic@mid"), Some(5.0));
+        assert_eq!(get("bond@end"), Some(5.5));
+        assert_eq!(get("contact@end"), Some(-1.0));
+        // K + U from 10 - 1 + 0 = 9 to -1 - 1 + 5.5 = 3.5
+        assert_eq!(get("drift(K+U)"), Some((3.5 - 9.0) / 9.0));
+        assert_eq!(o.values.len(), 9);
+        assert!(o.sizes.is_empty(), "no bonds, no fragments");
+        let none = observables(&Scene::default_scene(), &c, &last, None, None).unwrap();
+        assert_eq!(none, Observables::default());
     }
 }

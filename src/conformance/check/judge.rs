@@ -2,15 +2,15 @@
 //! the report's rows and tests, with no I/O. L1/L2 hold the port's divergence to the
 //! bound ([`levels::judge`]); L3 tests the port's ensemble of observables against
 //! hvi-dem's (Welch's t and KS per scalar, KS on the pooled fragment sizes, Holm over
-//! them all: [`super::super::stats`]).
+//! them all: [`crate::conformance::stats`]).
 
-use super::super::levels::{self, Bound, Verdict};
-use super::super::port::Energies;
-use super::super::stats;
-use super::super::CaseFile;
 use super::{CheckSpec, Observables, Row, Test};
 use crate::analysis::{analyze, fragments, Snapshot};
 use crate::compare::Point;
+use crate::conformance::levels::{self, Bound, Verdict};
+use crate::conformance::port::Energies;
+use crate::conformance::stats;
+use crate::conformance::CaseFile;
 use crate::error::Error;
 use crate::io::dump::Frame;
 use crate::scene::Scene;

@@ -1,20 +1,20 @@
 //! `conformance check`: judge a port's folder against the suite at every level that
 //! applies, and write the report into the port's folder. This file holds the entry
-//! [`check`], the types it hands back, and the run of one case through the rooms below.
+//! [`check`], the types it hands back, and the run of one case through the parts below.
 //!
-//! - [`read`]: every port file is read and checked against its case (frames at every
+//! - `read`: every port file is read and checked against its case (frames at every
 //!   dump step from 0, the case's atoms) before anything is computed or written; a bad
 //!   file is an input error naming it;
-//! - [`reference`]: hvi-dem's side of a case, run per case in parallel: the reference
+//! - `reference`: hvi-dem's side of a case, run per case in parallel: the reference
 //!   run and the bound runs at the declared precision ([`super::levels`]); for ensemble
 //!   cases hvi-dem's own ensemble (cached in the suite as `CASE/reference-l3.json`);
-//! - [`judge`]: the verdicts, pure functions of what was read and run (L1/L2 through
+//! - `judge`: the verdicts, pure functions of what was read and run (L1/L2 through
 //!   [`super::levels`], L3 through the tests of [`super::stats`]);
-//! - [`report`]: `conformance.tsv`, `conformance-l3.tsv`, `CASE/trajectory.tsv` and
+//! - `report`: `conformance.tsv`, `conformance-l3.tsv`, `CASE/trajectory.tsv` and
 //!   `conformance.png`.
 //!
-//! The rooms use the types defined here; the only call between them is
-//! reference → judge (hvi-dem's members are observed as the port's are).
+//! The parts use the types defined here and none calls another, but for reference →
+//! judge (hvi-dem's members are observed as the port's are).
 
 mod judge;
 mod read;

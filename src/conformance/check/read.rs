@@ -6,9 +6,9 @@
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 
-use super::super::port::Energies;
-use super::super::{read_scene, CaseFile};
 use crate::compare::load_run;
+use crate::conformance::port::Energies;
+use crate::conformance::{read_scene, CaseFile};
 use crate::error::Error;
 use crate::io::dump::Frame;
 use crate::scene::Scene;

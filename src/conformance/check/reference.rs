@@ -7,12 +7,12 @@ use std::path::Path;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::super::cases::REFERENCE_SEEDS;
-use super::super::levels::{self, as_run, Bound};
-use super::super::port::{run, Perturbation};
-use super::super::{CaseFile, Variant};
 use super::{judge, CheckSpec, Observables};
 use crate::compare::Run;
+use crate::conformance::cases::REFERENCE_SEEDS;
+use crate::conformance::levels::{self, as_run, Bound};
+use crate::conformance::port::{run, Perturbation};
+use crate::conformance::{CaseFile, Variant};
 use crate::error::Error;
 use crate::io::atomic;
 use crate::scene::Scene;

@@ -5,9 +5,9 @@
 
 use std::path::Path;
 
-use super::super::levels::Bound;
 use super::Report;
 use crate::compare::{plot_png, Point, Series};
+use crate::conformance::levels::Bound;
 use crate::error::Error;
 use crate::io::atomic;
 

@@ -571,7 +571,7 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
 /// Write the comparison's table (`compare.tsv`) and plot (`compare.png`) into `dir`;
 /// returns the line that says what they hold.
 fn cmd_conformance(a: ConformanceArgs) -> Result<(), Error> {
-    use hvi_dem::conformance::{cases, check, levels::BoundSpec, port, suite};
+    use hvi_dem::conformance::{cases, port, suite};
     let started = std::time::Instant::now();
     match a.action {
         ConformanceAction::Write { dir, quick } => {
@@ -604,52 +604,52 @@ fn cmd_conformance(a: ConformanceArgs) -> Result<(), Error> {
             runs,
             alpha,
         } => {
-            let defaults = BoundSpec::for_precision(precision);
-            let factor = factor.unwrap_or(defaults.factor);
-            if !(factor >= 1.0 && runs >= 1 && alpha > 0.0 && alpha < 1.0) {
-                return Err(Error::Input(
-                    "conformance check: need --factor ≥ 1, --runs ≥ 1 and 0 < --alpha < 1".into(),
-                ));
-            }
-            let spec = check::CheckSpec {
-                precision,
-                bound: BoundSpec {
-                    factor,
-                    runs,
-                    ..defaults
-                },
-                alpha,
-            };
-            let report = check::check(&dir, &port_dir, &spec)?;
-            say!("case\tlevel\tverdict\tfirst failure\tdetail");
-            for r in &report.rows {
-                say!(
-                    "{}\t{}\t{}\t{}\t{}",
-                    r.case,
-                    r.level,
-                    r.verdict,
-                    r.first,
-                    r.detail
-                );
-            }
-            say!(
-                "wrote conformance.tsv, conformance-l3.tsv (every L3 p-value) and conformance.png into {}: log y = |Δ|/bound per judged dump step (1 = the grey line at 1e0), x = each case's judged range; {}",
-                port_dir.display(),
-                check::plot_caption(&report)
-            );
-            let applicable = report.rows.iter().filter(|r| r.verdict != "n/a").count();
-            say!(
-                "{} of {applicable} applicable levels pass ({:.1} s)",
-                applicable - report.failures(),
-                started.elapsed().as_secs_f64()
-            );
-            if report.failures() > 0 {
-                return Err(Error::Run(format!(
-                    "conformance: {} of {applicable} applicable levels fail",
-                    report.failures()
-                )));
-            }
+            let spec = hvi_dem::conformance::check::CheckSpec::from_options(
+                precision, factor, runs, alpha,
+            )?;
+            conformance_check(&dir, &port_dir, &spec, started)?;
         }
+    }
+    Ok(())
+}
+
+/// `conformance check`: the table of verdicts on stdout, what was written, and an error
+/// (exit 1) when a level fails.
+fn conformance_check(
+    dir: &Path,
+    port_dir: &Path,
+    spec: &hvi_dem::conformance::check::CheckSpec,
+    started: std::time::Instant,
+) -> Result<(), Error> {
+    use hvi_dem::conformance::check;
+    let report = check::check(dir, port_dir, spec)?;
+    say!("case\tlevel\tverdict\tfirst failure\tdetail");
+    for r in &report.rows {
+        say!(
+            "{}\t{}\t{}\t{}\t{}",
+            r.case,
+            r.level,
+            r.verdict,
+            r.first,
+            r.detail
+        );
+    }
+    say!(
+        "wrote conformance.tsv, conformance-l3.tsv (every L3 p-value) and conformance.png into {}: log y = |Δ|/bound per judged dump step (1 = the grey line at 1e0), x = each case's judged range; {}",
+        port_dir.display(),
+        check::plot_caption(&report)
+    );
+    let applicable = report.rows.iter().filter(|r| r.verdict != "n/a").count();
+    say!(
+        "{} of {applicable} applicable levels pass ({:.1} s)",
+        applicable - report.failures(),
+        started.elapsed().as_secs_f64()
+    );
+    if report.failures() > 0 {
+        return Err(Error::Run(format!(
+            "conformance: {} of {applicable} applicable levels fail",
+            report.failures()
+        )));
     }
     Ok(())
 }

@@ -291,6 +291,36 @@ pub fn point_scene(base: &Scene, p: &Point, name: &str) -> Result<Scene, Error> 
     let imp = Impact::of(base)?;
     let mut s = base.clone();
     s.name = name.to_string();
+    set_material(&mut s, p)?;
+    let (d, grow) = resize(&mut s, base, &imp, p)?;
+    keep_the_gap(&mut s, base, &imp)?;
+    let v0 = impact_speed(&s, &imp, p)?;
+    s.bodies[imp.projectile].velocity = (v0 * nalgebra::Vector3::from(imp.axis)).into();
+    if let Some(seed) = p.seed {
+        s.seed = seed;
+    }
+    let steps = match p.travel_d {
+        // Travel T·D at v0: T·D / (v0·dt) steps.
+        Some(t) => (t * d * s.material.r_eq() / (v0 * s.run.dt)).round(),
+        // Same stage of the impact: run length ∝ D / v0.
+        None => (base.steps() as f64 * grow * imp.v0 / v0).round(),
+    };
+    if !(1.0..=1e12).contains(&steps) {
+        return Err(Error::field(
+            "grid.travel_d",
+            format!("gives {steps} steps: the run needs 1 to 1e12 steps"),
+        ));
+    }
+    s.run.steps = Some(steps as u64);
+    s.run.end_time = None;
+    // Points keep their final state for analysis; trajectory dumps would only fill disk.
+    s.run.dump_every = 0;
+    s.validate()?;
+    Ok(s)
+}
+
+/// The point's ε, κ and r_cut, where it sets them.
+fn set_material(s: &mut Scene, p: &Point) -> Result<(), Error> {
     if let Some(e) = p.epsilon {
         s.material.epsilon = e;
     }
@@ -303,7 +333,13 @@ pub fn point_scene(base: &Scene, p: &Point, name: &str) -> Result<Scene, Error> 
         })?;
         b.r_cut = r;
     }
-    let axis = nalgebra::Vector3::from(imp.axis);
+    Ok(())
+}
+
+/// The projectile at the point's diameter D and the plate grown with it (its thickness
+/// the point's t/D where given, else its layers scaled with D); returns D and the growth
+/// factor D / D_base.
+fn resize(s: &mut Scene, base: &Scene, imp: &Impact, p: &Point) -> Result<(f64, f64), Error> {
     let base_d = match base.bodies[imp.projectile].shape {
         Shape::Sphere { diameter } | Shape::Cylinder { diameter, .. } => diameter,
         _ => {
@@ -350,7 +386,13 @@ pub fn point_scene(base: &Scene, p: &Point, name: &str) -> Result<Scene, Error> 
         },
         _ => unreachable!("checked above"),
     };
-    // Keep the base gap between the projectile's leading sites and the plate's front face.
+    Ok((d, grow))
+}
+
+/// Move the projectile along the axis so that the gap between its leading sites and the
+/// plate's front face is the base scene's.
+fn keep_the_gap(s: &mut Scene, base: &Scene, imp: &Impact) -> Result<(), Error> {
+    let axis = nalgebra::Vector3::from(imp.axis);
     let front_of = |sc: &Scene, k: usize, lead: bool| -> Result<f64, Error> {
         let c = nalgebra::Vector3::from(sc.bodies[k].center);
         let vals = sc
@@ -366,10 +408,16 @@ pub fn point_scene(base: &Scene, p: &Point, name: &str) -> Result<Scene, Error> 
         })
     };
     let gap = front_of(base, imp.plate, false)? - front_of(base, imp.projectile, true)?;
-    let shift = front_of(&s, imp.plate, false)? - front_of(&s, imp.projectile, true)? - gap;
+    let shift = front_of(s, imp.plate, false)? - front_of(s, imp.projectile, true)? - gap;
     let c = nalgebra::Vector3::from(s.bodies[imp.projectile].center) + shift * axis;
     s.bodies[imp.projectile].center = c.into();
-    let v0 = match (p.v0, p.v0_km_s) {
+    Ok(())
+}
+
+/// The point's impact speed (σ/τ): v0, or v0 in km/s through the scene's units, or the
+/// base scene's.
+fn impact_speed(s: &Scene, imp: &Impact, p: &Point) -> Result<f64, Error> {
+    Ok(match (p.v0, p.v0_km_s) {
         (Some(v), _) => v,
         (None, Some(vk)) => {
             let u = s.units.ok_or_else(|| {
@@ -378,29 +426,7 @@ pub fn point_scene(base: &Scene, p: &Point, name: &str) -> Result<Scene, Error> 
             vk / u.velocity_unit(&s.material)?
         }
         (None, None) => imp.v0,
-    };
-    s.bodies[imp.projectile].velocity = (v0 * axis).into();
-    if let Some(seed) = p.seed {
-        s.seed = seed;
-    }
-    let steps = match p.travel_d {
-        // Travel T·D at v0: T·D / (v0·dt) steps.
-        Some(t) => (t * d * s.material.r_eq() / (v0 * s.run.dt)).round(),
-        // Same stage of the impact: run length ∝ D / v0.
-        None => (base.steps() as f64 * grow * imp.v0 / v0).round(),
-    };
-    if !(1.0..=1e12).contains(&steps) {
-        return Err(Error::field(
-            "grid.travel_d",
-            format!("gives {steps} steps: the run needs 1 to 1e12 steps"),
-        ));
-    }
-    s.run.steps = Some(steps as u64);
-    s.run.end_time = None;
-    // Points keep their final state for analysis; trajectory dumps would only fill disk.
-    s.run.dump_every = 0;
-    s.validate()?;
-    Ok(s)
+    })
 }
 
 /// The runs of a sweep, which of them are done, and what the rest cost.

@@ -44,6 +44,35 @@ pub struct CheckSpec {
     pub alpha: f64,
 }
 
+impl CheckSpec {
+    /// The spec of `conformance check`: the precision's bound with its factor replaced
+    /// when given, `runs` bound runs and false-alarm rate `alpha`; refused in one line
+    /// unless factor ≥ 1, runs ≥ 1 and 0 < alpha < 1.
+    pub fn from_options(
+        precision: Precision,
+        factor: Option<f64>,
+        runs: usize,
+        alpha: f64,
+    ) -> Result<CheckSpec, Error> {
+        let defaults = BoundSpec::for_precision(precision);
+        let factor = factor.unwrap_or(defaults.factor);
+        if !(factor >= 1.0 && runs >= 1 && alpha > 0.0 && alpha < 1.0) {
+            return Err(Error::Input(
+                "conformance check: need --factor ≥ 1, --runs ≥ 1 and 0 < --alpha < 1".into(),
+            ));
+        }
+        Ok(CheckSpec {
+            precision,
+            bound: BoundSpec {
+                factor,
+                runs,
+                ..defaults
+            },
+            alpha,
+        })
+    }
+}
+
 /// A level's verdict for the report.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {

@@ -6,9 +6,12 @@
 //! a colour bar saying what the colour is: the log size of the particle's fragment (dark
 //! blue single particles, yellow the largest fragment) or its speed over v0.
 
+use std::ops::Range;
 use std::path::Path;
 
 use nalgebra::Vector3;
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::cloud::quantile;
@@ -17,15 +20,34 @@ use crate::error::Error;
 use crate::plot::{colour_bar, draw_png, ramp};
 
 /// Width of the particle panel (pixels); the height follows the view's aspect ratio.
-const PANEL_WIDTH: f64 = 760.0;
+fn panel_width() -> f64 {
+    760.0
+}
+
 /// Tallest particle panel (pixels).
-const PANEL_MAX_HEIGHT: f64 = 900.0;
+fn panel_max_height() -> f64 {
+    900.0
+}
+
 /// Pixels around the panel: margins, axis labels and caption (left + right, top + bottom).
-const FRAME: (f64, f64) = (12.0 + 70.0 + 12.0, 12.0 + 45.0 + 12.0 + 30.0);
+fn frame() -> (f64, f64) {
+    (12.0 + 70.0 + 12.0, 12.0 + 45.0 + 12.0 + 30.0)
+}
+
 /// Width of the colour bar (pixels).
-const BAR: u32 = 120;
+fn bar_width() -> u32 {
+    120
+}
+
 /// Speeds are coloured up to this multiple of v0.
-const SPEED_TOP: f64 = 1.2;
+fn speed_top() -> f64 {
+    1.2
+}
+
+/// Colour of the cloud's dashed box and its labels.
+fn box_red() -> RGBColor {
+    RGBColor(200, 30, 30)
+}
 
 /// What a side view's colour shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,56 +83,164 @@ fn visible(
 
 /// Write the side view of `snap` to `path`.
 pub fn side_view(path: &Path, a: &Analysis, snap: &Snapshot, colour: Colour) -> Result<(), Error> {
-    let axis = Vector3::from(a.impact.axis);
-    // Horizontal unit vector: x projected off the axis (y when the axis is along x).
-    let e1 = {
-        let x = Vector3::x();
-        let h = x - x.dot(&axis) * axis;
-        if h.norm() > 1e-6 {
-            h.normalize()
-        } else {
-            Vector3::y()
+    let p = Projection::of(a, snap);
+    let f = Framing::of(&p, a.impact.spacing);
+    let tones = Tones::of(a, snap, colour);
+    let order = visible(&p.h, &p.v, &p.d, (f.h.0, f.v.0), f.scale / f.radius);
+    let title = title(a, colour);
+    let cloud_box = cloud_box(a, &p.across);
+    let mm_per_sigma = a.physical.map(|q| q.diameter_mm / a.impact.diameter);
+    draw_png(path, f.size, |root| {
+        let (panel, bar) = root.split_horizontally(f.size.0 - bar_width());
+        let mut chart = axes(&panel, &title, &f)?;
+        draw_rear_face(&mut chart, &f)?;
+        draw_particles(&mut chart, &p, &order, f.radius, &tones)?;
+        if let Some(corners) = cloud_box {
+            draw_cloud_box(&mut chart, corners)?;
         }
-    };
-    let depth_dir = axis.cross(&e1);
-    let normal = Vector3::from(a.impact.normal);
-    // Picture coordinates: across (σ), and height above the plate's initial rear face.
-    let (h, v): (Vec<f64>, Vec<f64>) = snap
-        .pos
-        .iter()
-        .map(|p| (p.dot(&e1), a.impact.rear - p.dot(&normal)))
-        .unzip();
-    // Frame the middle 99.8% so a few far strays do not shrink the picture.
-    let bound = |w: &[f64]| {
-        let mut w = w.to_vec();
-        (quantile(&mut w, 0.001) - 2.0, quantile(&mut w, 0.999) + 2.0)
-    };
-    let ((h0, h1), (v0, v1)) = (bound(&h), bound(&v));
-    let scale = (PANEL_WIDTH / (h1 - h0)).min(PANEL_MAX_HEIGHT / (v1 - v0));
-    // One σ is as many pixels across as down (up to the frame's estimated size).
-    let (pw, ph) = ((h1 - h0) * scale, (v1 - v0) * scale);
-    let size = (
-        (pw + FRAME.0).ceil() as u32 + BAR,
-        (ph + FRAME.1).ceil() as u32,
-    );
+        draw_scale_bar(&mut chart, &f, mm_per_sigma)?;
+        colour_bar(&bar, tones.bar_label(), tones.bar_range())
+    })
+}
 
-    let sizes = {
-        let mut s = vec![0usize; a.label.iter().map(|&l| l as usize + 1).max().unwrap_or(0)];
+/// The particles projected onto the picture plane.
+struct Projection {
+    /// Across the impact axis (σ).
+    h: Vec<f64>,
+    /// Height above the plate's initial rear face (σ).
+    v: Vec<f64>,
+    /// Depth along the line of sight (smaller is nearer).
+    d: Vec<f64>,
+    /// The picture's horizontal unit vector.
+    across: Vector3<f64>,
+}
+
+impl Projection {
+    /// Project `snap`'s particles: across is x projected off the impact axis (y when the
+    /// axis is along x), height is above the plate's initial rear face along its normal,
+    /// and depth is along axis × across.
+    fn of(a: &Analysis, snap: &Snapshot) -> Projection {
+        let axis = Vector3::from(a.impact.axis);
+        let across = {
+            let x = Vector3::x();
+            let h = x - x.dot(&axis) * axis;
+            if h.norm() > 1e-6 {
+                h.normalize()
+            } else {
+                Vector3::y()
+            }
+        };
+        let depth_dir = axis.cross(&across);
+        let normal = Vector3::from(a.impact.normal);
+        let (h, v): (Vec<f64>, Vec<f64>) = snap
+            .pos
+            .iter()
+            .map(|p| (p.dot(&across), a.impact.rear - p.dot(&normal)))
+            .unzip();
+        let d = snap.pos.iter().map(|p| p.dot(&depth_dir)).collect();
+        Projection { h, v, d, across }
+    }
+}
+
+/// What the panel shows and how large: data bounds, pixels per σ, image and circle size.
+struct Framing {
+    /// Across bounds (σ).
+    h: (f64, f64),
+    /// Height bounds (σ).
+    v: (f64, f64),
+    /// Pixels per σ, the same across as down.
+    scale: f64,
+    /// Image size (pixels), colour bar included.
+    size: (u32, u32),
+    /// Particle circle radius (pixels).
+    radius: f64,
+}
+
+impl Framing {
+    /// Frame the middle 99.8% of `p` (so a few far strays do not shrink the picture),
+    /// with circles half the lattice `spacing` across.
+    fn of(p: &Projection, spacing: f64) -> Framing {
+        let bound = |w: &[f64]| {
+            let mut w = w.to_vec();
+            (quantile(&mut w, 0.001) - 2.0, quantile(&mut w, 0.999) + 2.0)
+        };
+        let ((h0, h1), (v0, v1)) = (bound(&p.h), bound(&p.v));
+        let scale = (panel_width() / (h1 - h0)).min(panel_max_height() / (v1 - v0));
+        // One σ is as many pixels across as down (up to the frame's estimated size).
+        let (pw, ph) = ((h1 - h0) * scale, (v1 - v0) * scale);
+        let size = (
+            (pw + frame().0).ceil() as u32 + bar_width(),
+            (ph + frame().1).ceil() as u32,
+        );
+        let radius = (0.5 * spacing * scale).max(1.0);
+        Framing {
+            h: (h0, h1),
+            v: (v0, v1),
+            scale,
+            size,
+            radius,
+        }
+    }
+}
+
+/// The colouring: each particle's colour and the colour bar's label and range.
+struct Tones<'a> {
+    colour: Colour,
+    a: &'a Analysis,
+    snap: &'a Snapshot<'a>,
+    /// Particles in each fragment, by label.
+    sizes: Vec<usize>,
+    /// The largest fragment's size (at least 2, so its logarithm is positive).
+    biggest: f64,
+}
+
+impl<'a> Tones<'a> {
+    /// The colouring of `snap` by `colour`.
+    fn of(a: &'a Analysis, snap: &'a Snapshot<'a>, colour: Colour) -> Tones<'a> {
+        let mut sizes = vec![0usize; a.label.iter().map(|&l| l as usize + 1).max().unwrap_or(0)];
         for &l in &a.label {
-            s[l as usize] += 1;
+            sizes[l as usize] += 1;
         }
-        s
-    };
-    let biggest = sizes.iter().copied().max().unwrap_or(1).max(2) as f64;
-    let tone = |i: usize| match colour {
-        Colour::FragmentSize => ramp((sizes[a.label[i] as usize] as f64).ln() / biggest.ln()),
-        Colour::Speed => ramp(snap.vel[i].norm() / (SPEED_TOP * a.impact.v0)),
-    };
-    let d: Vec<f64> = snap.pos.iter().map(|p| p.dot(&depth_dir)).collect();
-    let radius = (0.5 * a.impact.spacing * scale).max(1.0);
-    let order = visible(&h, &v, &d, (h0, v0), scale / radius);
+        let biggest = sizes.iter().copied().max().unwrap_or(1).max(2) as f64;
+        Tones {
+            colour,
+            a,
+            snap,
+            sizes,
+            biggest,
+        }
+    }
 
-    let mm_per_sigma = a.physical.map(|p| p.diameter_mm / a.impact.diameter);
+    /// Particle `i`'s colour.
+    fn tone(&self, i: usize) -> [u8; 3] {
+        match self.colour {
+            Colour::FragmentSize => {
+                ramp((self.sizes[self.a.label[i] as usize] as f64).ln() / self.biggest.ln())
+            }
+            Colour::Speed => ramp(self.snap.vel[i].norm() / (speed_top() * self.a.impact.v0)),
+        }
+    }
+
+    /// The colour bar's label.
+    fn bar_label(&self) -> &'static str {
+        match self.colour {
+            Colour::FragmentSize => "log₁₀ (particles in the fragment)",
+            Colour::Speed => "speed / v0",
+        }
+    }
+
+    /// The colour bar's range.
+    fn bar_range(&self) -> Range<f64> {
+        match self.colour {
+            Colour::FragmentSize => 0.0..self.biggest.log10(),
+            Colour::Speed => 0.0..speed_top(),
+        }
+    }
+}
+
+/// The caption: time (with µs when the scene has `[units]`), v0, t/D and what the
+/// colour is.
+fn title(a: &Analysis, colour: Colour) -> String {
     let time = match a.physical {
         Some(p) => format!("t = {:.2} τ = {:.2} µs", a.time, p.time_us),
         None => format!("t = {:.2} τ", a.time),
@@ -119,102 +249,133 @@ pub fn side_view(path: &Path, a: &Analysis, snap: &Snapshot, colour: Colour) -> 
         Colour::FragmentSize => "colour: fragment size",
         Colour::Speed => "colour: speed",
     };
-    let title = format!(
+    format!(
         "{time} · v0 = {:.2} σ/τ · t/D = {:.2} · {meaning}",
         a.impact.v0, a.t_over_d
-    );
-    let bar_label = match colour {
-        Colour::FragmentSize => "log₁₀ (particles in the fragment)".to_string(),
-        Colour::Speed => "speed / v0".to_string(),
-    };
-    let bar_range = match colour {
-        Colour::FragmentSize => 0.0..biggest.log10(),
-        Colour::Speed => 0.0..SPEED_TOP,
-    };
-    let centre = Vector3::from(a.impact.origin).dot(&e1);
-    let cloud_box = a.cloud.map(|c| {
+    )
+}
+
+/// The cloud's measured extent in picture coordinates, as its top-left and bottom-right
+/// corners: L_r wide about the impact point, L_a high, its lower edge the leading edge.
+fn cloud_box(a: &Analysis, across: &Vector3<f64>) -> Option<[(f64, f64); 2]> {
+    let centre = Vector3::from(a.impact.origin).dot(across);
+    a.cloud.map(|c| {
         let (bottom, top) = (-c.front, -c.front + c.l_a);
         [(centre - 0.5 * c.l_r, top), (centre + 0.5 * c.l_r, bottom)]
-    });
-
-    draw_png(path, size, |root| {
-        let e = |e: DrawingAreaErrorKind<_>| e.to_string();
-        let (panel, bar) = root.split_horizontally(size.0 - BAR);
-        let mut chart = ChartBuilder::on(&panel)
-            .caption(&title, ("sans-serif", 16))
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(70)
-            .build_cartesian_2d(h0..h1, v0..v1)
-            .map_err(e)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("across the impact axis (σ)")
-            .y_desc("above the plate's initial rear face (σ)")
-            .label_style(("sans-serif", 13))
-            .axis_desc_style(("sans-serif", 14))
-            .draw()
-            .map_err(e)?;
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![(h0, 0.0), (h1, 0.0)],
-                RGBColor(170, 170, 170).stroke_width(1),
-            )))
-            .map_err(e)?;
-        chart
-            .draw_series(order.iter().map(|&i| {
-                let c = tone(i);
-                Circle::new((h[i], v[i]), radius, RGBColor(c[0], c[1], c[2]).filled())
-            }))
-            .map_err(e)?;
-        if let Some([(x0, y0), (x1, y1)]) = cloud_box {
-            let dash = RGBColor(200, 30, 30).stroke_width(1);
-            chart
-                .draw_series(DashedLineSeries::new(
-                    vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)],
-                    6,
-                    4,
-                    dash,
-                ))
-                .map_err(e)?;
-            chart
-                .draw_series([
-                    Text::new(
-                        "L_r",
-                        (0.5 * (x0 + x1), y1),
-                        ("sans-serif", 13).into_font().color(&RGBColor(200, 30, 30)),
-                    ),
-                    Text::new(
-                        "L_a",
-                        (x1, 0.5 * (y0 + y1)),
-                        ("sans-serif", 13).into_font().color(&RGBColor(200, 30, 30)),
-                    ),
-                ])
-                .map_err(e)?;
-        }
-        // Scale bar: a round length, about a fifth of the width, bottom left.
-        let len = nice_length(0.2 * (h1 - h0));
-        let (sx, sy) = (h0 + 0.05 * (h1 - h0), v0 + 0.06 * (v1 - v0));
-        let label = match mm_per_sigma {
-            Some(k) => format!("{len} σ = {:.2} mm", len * k),
-            None => format!("{len} σ"),
-        };
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![(sx, sy), (sx + len, sy)],
-                BLACK.stroke_width(4),
-            )))
-            .map_err(e)?;
-        chart
-            .draw_series(std::iter::once(Text::new(
-                label,
-                (sx, sy + 0.05 * (v1 - v0)),
-                ("sans-serif", 13),
-            )))
-            .map_err(e)?;
-        colour_bar(&bar, &bar_label, bar_range.clone())
     })
+}
+
+/// The particle panel's chart.
+type Panel<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A plotting error as text.
+fn drawing_error<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> String {
+    e.to_string()
+}
+
+/// The panel's chart on `panel`, with `title` as its caption and its axes drawn.
+fn axes<'a, 'b>(
+    panel: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    title: &str,
+    f: &Framing,
+) -> Result<Panel<'a, 'b>, String> {
+    let mut chart = ChartBuilder::on(panel)
+        .caption(title, ("sans-serif", 16))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(f.h.0..f.h.1, f.v.0..f.v.1)
+        .map_err(drawing_error)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("across the impact axis (σ)")
+        .y_desc("above the plate's initial rear face (σ)")
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 14))
+        .draw()
+        .map_err(drawing_error)?;
+    Ok(chart)
+}
+
+/// The plate's initial rear face: a grey line at height 0 across the panel.
+fn draw_rear_face(chart: &mut Panel, f: &Framing) -> Result<(), String> {
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(f.h.0, 0.0), (f.h.1, 0.0)],
+            RGBColor(170, 170, 170).stroke_width(1),
+        )))
+        .map_err(drawing_error)?;
+    Ok(())
+}
+
+/// The particles `order` names, in that order, as filled circles of `radius` pixels.
+fn draw_particles(
+    chart: &mut Panel,
+    p: &Projection,
+    order: &[usize],
+    radius: f64,
+    tones: &Tones,
+) -> Result<(), String> {
+    chart
+        .draw_series(order.iter().map(|&i| {
+            let c = tones.tone(i);
+            Circle::new(
+                (p.h[i], p.v[i]),
+                radius,
+                RGBColor(c[0], c[1], c[2]).filled(),
+            )
+        }))
+        .map_err(drawing_error)?;
+    Ok(())
+}
+
+/// The cloud's box between `corners` (top-left, bottom-right), dashed, with L_r under
+/// its lower edge and L_a beside its right edge.
+fn draw_cloud_box(chart: &mut Panel, corners: [(f64, f64); 2]) -> Result<(), String> {
+    let [(x0, y0), (x1, y1)] = corners;
+    chart
+        .draw_series(DashedLineSeries::new(
+            vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)],
+            6,
+            4,
+            box_red().stroke_width(1),
+        ))
+        .map_err(drawing_error)?;
+    let font = || ("sans-serif", 13).into_font().color(&box_red());
+    chart
+        .draw_series([
+            Text::new("L_r", (0.5 * (x0 + x1), y1), font()),
+            Text::new("L_a", (x1, 0.5 * (y0 + y1)), font()),
+        ])
+        .map_err(drawing_error)?;
+    Ok(())
+}
+
+/// The scale bar: a round length, about a fifth of the width, bottom left, labelled in
+/// σ (and in mm with `mm_per_sigma`).
+fn draw_scale_bar(chart: &mut Panel, f: &Framing, mm_per_sigma: Option<f64>) -> Result<(), String> {
+    let ((h0, h1), (v0, v1)) = (f.h, f.v);
+    let len = nice_length(0.2 * (h1 - h0));
+    let (sx, sy) = (h0 + 0.05 * (h1 - h0), v0 + 0.06 * (v1 - v0));
+    let label = match mm_per_sigma {
+        Some(k) => format!("{len} σ = {:.2} mm", len * k),
+        None => format!("{len} σ"),
+    };
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(sx, sy), (sx + len, sy)],
+            BLACK.stroke_width(4),
+        )))
+        .map_err(drawing_error)?;
+    chart
+        .draw_series(std::iter::once(Text::new(
+            label,
+            (sx, sy + 0.05 * (v1 - v0)),
+            ("sans-serif", 13),
+        )))
+        .map_err(drawing_error)?;
+    Ok(())
 }
 
 /// The largest of 1, 2, 5 × 10^k not above `x` (at least 1).

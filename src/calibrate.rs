@@ -222,6 +222,7 @@ impl CalibrationSpec {
         Ok((runs, runs as f64 * cost::atom_steps(&s)?, s))
     }
 
+    /// Names of the fitted parameters, in the bounds' (alphabetical) order.
     fn names(&self) -> Vec<String> {
         self.bounds.keys().cloned().collect()
     }
@@ -243,6 +244,7 @@ impl CalibrationSpec {
             .collect()
     }
 
+    /// The reference impact as a sweep point with the parameters `p`.
     fn point(&self, p: &BTreeMap<String, f64>) -> Point {
         Point {
             t_over_d: self.reference.t_over_d,
@@ -288,87 +290,118 @@ pub fn calibrate(
     base: &Scene,
     out: &Path,
 ) -> Result<Vec<Evaluation>, Error> {
-    let dir = out.join("points");
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| Error::Input(format!("{}: cannot create it: {e}", dir.display())))?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(spec.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| Error::Run(format!("thread pool: {e}")))?;
-    let d = spec.bounds.len();
-    let mut evals: Vec<(Vec<f64>, Evaluation)> = Vec::new();
-    let run_stage = |xs: Vec<Vec<f64>>, evals: &mut Vec<(Vec<f64>, Evaluation)>| {
-        let budget = spec.max_runs.saturating_sub(evals.len());
-        let xs: Vec<Vec<f64>> = xs
-            .into_iter()
-            .filter(|x| !evals.iter().any(|(y, _)| close(x, y)))
-            .take(budget)
-            .collect();
-        let done: Vec<Result<(Vec<f64>, Evaluation), Error>> = pool.install(|| {
-            xs.par_iter()
-                .map(|x| {
-                    let params = spec.params(x);
-                    let name = params
-                        .iter()
-                        .map(|(k, v)| format!("{k}{v:.6}"))
-                        .collect::<Vec<_>>()
-                        .join("_");
-                    let mut runs = Vec::new();
-                    let mut wall_seconds = 0.0;
-                    for seed in spec.seed_list()? {
-                        let p = Point {
-                            seed,
-                            ..spec.point(&params)
-                        };
-                        let tag = seed.map_or(name.clone(), |s| format!("{name}_seed{s}"));
-                        let s = point_scene(base, &p, &tag)?;
-                        let o = run_point(&p, &s, &dir.join(&tag))?;
-                        wall_seconds += o.wall_seconds;
-                        runs.push(o.analysis);
-                    }
-                    let o = spec.misfit(&runs);
-                    Ok((
-                        x.clone(),
-                        Evaluation {
-                            params,
-                            observed: o.mean,
-                            observed_se: o.se,
-                            misfit: o.misfit,
-                            wall_seconds,
-                        },
-                    ))
-                })
-                .collect()
-        });
-        for r in done {
-            evals.push(r?);
-        }
-        Ok::<(), Error>(())
-    };
+    let mut search = Search::new(spec, base, out)?;
     // Stage 1: centre and halfway to each face.
-    let centre = vec![0.5; d];
+    let centre = vec![0.5; spec.bounds.len()];
     let mut stage = vec![centre.clone()];
     stage.extend(compass(&centre, 0.25));
-    run_stage(stage, &mut evals)?;
+    search.run_stage(stage)?;
+    // Then compass steps around the best point, halving the step when none improves.
     let mut step = 0.125;
-    while evals.len() < spec.max_runs && step > 1e-3 {
-        let best = best_of(&evals).0.clone();
-        let before = evals.len();
-        let best_misfit = best_of(&evals).1.misfit;
-        run_stage(compass(&best, step), &mut evals)?;
-        if evals.len() == before || best_of(&evals).1.misfit >= best_misfit {
+    while search.evals.len() < spec.max_runs && step > 1e-3 {
+        let (best, best_misfit) = search.best();
+        let before = search.evals.len();
+        search.run_stage(compass(&best, step))?;
+        if search.evals.len() == before || search.best().1 >= best_misfit {
             step *= 0.5;
         }
     }
-    let list: Vec<Evaluation> = evals.into_iter().map(|(_, e)| e).collect();
+    let list: Vec<Evaluation> = search.evals.into_iter().map(|(_, e)| e).collect();
     write_table(&out.join("calibration.csv"), spec, &list)?;
     Ok(list)
 }
 
-fn best_of(e: &[(Vec<f64>, Evaluation)]) -> &(Vec<f64>, Evaluation) {
-    e.iter()
-        .min_by(|a, b| a.1.misfit.total_cmp(&b.1.misfit))
-        .expect("at least one evaluation")
+/// A calibration under way: what it fits, where its runs go, the threads they run on,
+/// and the points evaluated so far (unit-cube coordinates with their evaluation, in run
+/// order).
+struct Search<'a> {
+    spec: &'a CalibrationSpec,
+    base: &'a Scene,
+    /// The run folders' parent, `out/points`.
+    dir: PathBuf,
+    pool: rayon::ThreadPool,
+    evals: Vec<(Vec<f64>, Evaluation)>,
+}
+
+impl<'a> Search<'a> {
+    /// A search with nothing evaluated yet: creates `out/points` and the thread pool
+    /// (`spec.threads`, default all cores).
+    fn new(spec: &'a CalibrationSpec, base: &'a Scene, out: &Path) -> Result<Search<'a>, Error> {
+        let dir = out.join("points");
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| Error::Input(format!("{}: cannot create it: {e}", dir.display())))?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(spec.threads.unwrap_or(0))
+            .build()
+            .map_err(|e| Error::Run(format!("thread pool: {e}")))?;
+        Ok(Search {
+            spec,
+            base,
+            dir,
+            pool,
+            evals: Vec::new(),
+        })
+    }
+
+    /// Evaluate the points of `xs` not evaluated yet, as many as the budget has left, in
+    /// parallel; append them in `xs`'s order.
+    fn run_stage(&mut self, xs: Vec<Vec<f64>>) -> Result<(), Error> {
+        let budget = self.spec.max_runs.saturating_sub(self.evals.len());
+        let xs: Vec<Vec<f64>> = xs
+            .into_iter()
+            .filter(|x| !self.evals.iter().any(|(y, _)| close(x, y)))
+            .take(budget)
+            .collect();
+        let done: Vec<Result<Evaluation, Error>> = self
+            .pool
+            .install(|| xs.par_iter().map(|x| self.evaluate(x)).collect());
+        for (x, r) in xs.into_iter().zip(done) {
+            self.evals.push((x, r?));
+        }
+        Ok(())
+    }
+
+    /// Run the parameter set at unit-cube coordinates `x` once per seed (each into its
+    /// own folder, named by the parameters and the seed) and score the ensemble.
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, Error> {
+        let params = self.spec.params(x);
+        let name = params
+            .iter()
+            .map(|(k, v)| format!("{k}{v:.6}"))
+            .collect::<Vec<_>>()
+            .join("_");
+        let mut runs = Vec::new();
+        let mut wall_seconds = 0.0;
+        for seed in self.spec.seed_list()? {
+            let p = Point {
+                seed,
+                ..self.spec.point(&params)
+            };
+            let tag = seed.map_or(name.clone(), |s| format!("{name}_seed{s}"));
+            let s = point_scene(self.base, &p, &tag)?;
+            let o = run_point(&p, &s, &self.dir.join(&tag))?;
+            wall_seconds += o.wall_seconds;
+            runs.push(o.analysis);
+        }
+        let o = self.spec.misfit(&runs);
+        Ok(Evaluation {
+            params,
+            observed: o.mean,
+            observed_se: o.se,
+            misfit: o.misfit,
+            wall_seconds,
+        })
+    }
+
+    /// The best point so far (the first of equal misfits) and its misfit.
+    fn best(&self) -> (Vec<f64>, f64) {
+        let (x, e) = self
+            .evals
+            .iter()
+            .min_by(|a, b| a.1.misfit.total_cmp(&b.1.misfit))
+            .expect("at least one evaluation");
+        (x.clone(), e.misfit)
+    }
 }
 
 /// The 2·d neighbours of `x` at distance `h` along each axis, kept inside the unit cube.
@@ -384,6 +417,7 @@ fn compass(x: &[f64], h: f64) -> Vec<Vec<f64>> {
     out
 }
 
+/// Whether unit-cube points `a` and `b` are the same point (within 1e-9 per axis).
 fn close(a: &[f64], b: &[f64]) -> bool {
     a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9)
 }
@@ -395,6 +429,8 @@ pub fn best(e: &[Evaluation]) -> &Evaluation {
         .expect("at least one evaluation")
 }
 
+/// Write the evaluations to `path` as CSV: parameters, then each target's observed mean,
+/// standard error and target value, then misfit and wall time.
 fn write_table(path: &Path, spec: &CalibrationSpec, e: &[Evaluation]) -> Result<(), Error> {
     let names = spec.names();
     let targets: Vec<&String> = spec.target.keys().collect();

@@ -225,7 +225,10 @@ impl Engine {
 }
 
 /// [`crate::forces::bond_forces`], also pushing onto `list` the index of every bond with
-/// `rsq > above`, in bond order (the break watch).
+/// `rsq > above`, in bond order (the break watch). Kept out of line: inlined into
+/// [`Engine::advance`] the loop measured 1.37 times slower (its stage time at 100k
+/// particles, side by side, verification/bench/README.md).
+#[inline(never)]
 fn bond_forces_watching(
     bond: &Bond,
     bonds: &[BondPair],

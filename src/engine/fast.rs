@@ -2,12 +2,11 @@
 //! passes over memory, with the same bits (the optimisations and their guards are listed
 //! in [`crate::engine`]).
 //!
-//! A step here: one pass over the particles runs the previous step's stage 7 when it was
-//! left to it, stage 1, stage 3's displacement test (left out while the drift bound holds)
-//! and stage 4; stage 2 measures only the watched bonds; stage 3's rebuild moves the
-//! particles to the cell order every `renew_every`-th build; stages 5 and 6 are the stage
-//! list's, stage 6 also listing the bonds to watch; stage 7 runs at the last step of an
-//! [`Engine::advance`] and is left to the next step's pass otherwise. Each stage is timed.
+//! A step here: one pass over the particles runs stage 1, stage 3's displacement test
+//! (left out while the drift bound holds) and stage 4; stage 2 measures only the watched
+//! bonds; stage 3's rebuild moves the particles to the cell order every `renew_every`-th
+//! build; stages 5, 6 and 7 are the stage list's, stage 6 also listing the bonds to watch.
+//! Each stage is timed.
 
 use std::num::NonZeroU64;
 use std::time::Instant;
@@ -41,9 +40,6 @@ pub struct StageTimes {
 pub(super) struct Fast {
     /// The bonds the next break check measures.
     watch: BreakWatch,
-    /// Inside [`Engine::advance`]: the velocities still lack the last step's stage 7,
-    /// which the next step's pass adds first. Never true between calls.
-    lagging: bool,
     /// Builds between renewals of the storage order; `None`: never renewed.
     renew_every: Option<NonZeroU64>,
     /// Builds this kernel has made.
@@ -55,7 +51,6 @@ impl Fast {
     pub(super) fn new(renew_every: Option<NonZeroU64>) -> Self {
         Fast {
             watch: BreakWatch::default(),
-            lagging: false,
             renew_every,
             builds: 0,
             times: StageTimes::default(),
@@ -76,9 +71,8 @@ fn since(clock: Instant) -> f64 {
 }
 
 impl Engine {
-    /// One step of the fast kernel; stage 7 runs when the step is the `last` of its call
-    /// and is left to the next step's pass otherwise.
-    pub(super) fn step_fast(&mut self, fast: &mut Fast, tally: bool, last: bool) -> Tally {
+    /// One step of the fast kernel.
+    pub(super) fn step_fast(&mut self, fast: &mut Fast, tally: bool) -> Tally {
         let (moved, drift) = self.integrate_test_clear(fast);
         self.step += 1;
         let breaks = self.break_check_watched(fast, drift);
@@ -91,23 +85,18 @@ impl Engine {
         let contact = self.contact_stage(tally);
         fast.times.contact += since(clock);
         let bond = self.bond_stage_watching(fast, tally, drift);
-        if last {
-            let clock = Instant::now();
-            self.final_integrate();
-            fast.times.integrate += since(clock);
-        } else {
-            fast.lagging = true;
-        }
+        let clock = Instant::now();
+        self.final_integrate();
+        fast.times.integrate += since(clock);
         Tally {
             breaks,
             potential: tally.then_some(Potential { contact, bond }),
         }
     }
 
-    /// Stages 1, 3's test and 4 in one pass over the particles: the previous step's stage
-    /// 7 when it was left to this pass (`lagging`), half kick and drift as in stage 1,
-    /// the displacement test of stage 3 and the force clear of stage 4, particle by
-    /// particle. Returns whether the neighbour list must be rebuilt, and the largest drift
+    /// Stages 1, 3's test and 4 in one pass over the particles: half kick and drift as in
+    /// stage 1, the displacement test of stage 3 and the force clear of stage 4, particle
+    /// by particle. Returns whether the neighbour list must be rebuilt, and the largest drift
     /// `|dt v|` (σ). The operations and comparisons are those of the stages, so the bits
     /// are too.
     ///
@@ -119,15 +108,11 @@ impl Engine {
     fn integrate_test_clear(&mut self, fast: &mut Fast) -> (bool, f64) {
         let clock = Instant::now();
         let (dtf, dt) = (0.5 * self.dt / self.sys.mass, self.dt);
-        let lagging = std::mem::take(&mut fast.lagging);
         let nl = &mut self.nl;
         let test_in_pass = !nl.surely_valid_after(2.0 * nl.last_drift());
         let s = &mut self.sys;
-        // One particle's kicks, drift and force clear; its drift squared.
+        // One particle's kick, drift and force clear; its drift squared.
         let advance = |x: &mut Vector3<f64>, v: &mut Vector3<f64>, f: &mut Vector3<f64>| {
-            if lagging {
-                *v += *f * dtf;
-            }
             *v += *f * dtf;
             let dx = *v * dt;
             *x += dx;

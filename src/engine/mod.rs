@@ -235,10 +235,9 @@ impl Engine {
     }
 
     /// `steps` velocity-Verlet steps, for a caller that reads the state only after the
-    /// last (the fast kernel folds each step's stage 7 into the next step's pass).
-    /// Energies are tallied at the last step when `tally`; the breaks are those of all the
-    /// steps. The same bits as `steps` calls of [`Engine::step`], with either kernel; no
-    /// step, no energies.
+    /// last. Energies are tallied at the last step when `tally`; the breaks are those of
+    /// all the steps. The same bits as `steps` calls of [`Engine::step`], with either
+    /// kernel; no step, no energies.
     pub fn advance(&mut self, steps: u64, tally: bool) -> Tally {
         let mut breaks = 0;
         let mut potential = None;
@@ -247,7 +246,7 @@ impl Engine {
             let done = match self.fast.take() {
                 None => self.step_by_stages(tally && last),
                 Some(mut fast) => {
-                    let done = self.step_fast(&mut fast, tally && last, last);
+                    let done = self.step_fast(&mut fast, tally && last);
                     self.fast = Some(fast);
                     done
                 }

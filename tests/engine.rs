@@ -156,8 +156,7 @@ fn bits(e: &Engine) -> Bits {
 
 /// No performance setting changes a bit: the fast kernel with the storage order renewed
 /// every build, every 8th, every 32nd and never, each advanced by 1, 2, … 7 steps at a
-/// time (so that it folds stage 7 into the next step's pass within each call, and each
-/// variant stops at other steps), ends each call with the breaks, the energies, and the
+/// time (each variant stopping at other steps), ends each call with the breaks, the energies, and the
 /// positions, velocities, forces, bond list (in order) and broken bonds of the stage list
 /// stepped one step at a time. Run on the canonical cross-check scenes, the restart scenes
 /// (one of which has an over-stretched bond surviving step 1, which the next check must

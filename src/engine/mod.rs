@@ -35,16 +35,23 @@
 //! (`both_kernels_and_every_renewal_interval_give_the_same_bits`), which runs the canonical
 //! scenes with both kernels, renewal intervals 1, 8, 32 and never, and 1–7 steps per call,
 //! and requires the same state bit for bit; `tests/restart.rs` resumes both kernels after
-//! every step. Gains are measured side by side against the fast kernel without that one
-//! optimisation (verification/bench/README.md, "The engine's two kernels").
+//! every step and `tests/bits.rs` compares the binaries' files. What each buys is the
+//! loop time of the fast kernel without it over the fast kernel's, each pair run at once
+//! on the benchmark impact (median, min–max; verification/bench/README.md, "The
+//! specification apart from its optimisations"):
 //!
-//! | optimisation | where | bits | own guard |
-//! |---|---|---|---|
-//! | stages 1, 3's displacement test and 4 in one pass over the particles | [`fast`] | kept: the same operations per particle, in the same order | `tests/engine.rs` |
-//! | the displacement test left out while the summed drifts bound every displacement below skin/2 | [`crate::neighbor`] (`surely_valid_after`) | kept: the same rebuilds | `neighbor` unit tests (`the_drift_bound_*`) |
-//! | the break check measures only the bonds the last bond stage listed as possibly long | [`watch`] | kept: the same candidates, in the same order | `watch` unit test, `tests/engine.rs` |
-//! | stage 7 left to the next step's pass inside one [`Engine::advance`] | [`fast`] | kept: the same two kicks with the same forces | `tests/engine.rs` (1–7 steps per call) |
-//! | the particles moved in memory to the cell order every `renew_every`-th build | [`fast`], [`crate::system::System::permute_clearing_forces`] | kept: no sum depends on slots | `tests/engine.rs` (intervals 1, 8, 32, never) |
+//! | optimisation | where | own guard | without it, 1M × 300 steps | 100k × 1500 |
+//! |---|---|---|---|---|
+//! | stages 1, 3's displacement test and 4 in one pass over the particles | [`fast`] | `tests/engine.rs` | 1.146 (1.087–1.206) | 1.022 (0.941–1.102) |
+//! | the displacement test left out while the summed drifts bound every displacement below skin/2 | [`crate::neighbor`] (`surely_valid_after`) | `neighbor` unit tests (`the_drift_bound_*`) | 1.106 (1.078–1.135) | 1.056 (1.048–1.064) |
+//! | the break check measures only the bonds the last bond stage listed as possibly long | [`watch`] | `watch` unit test, `tests/engine.rs` | 1.087 (1.019–1.155) | 1.103 (1.082–1.124) |
+//! | the particles moved in memory to the cell order every 32nd build | [`fast`], [`crate::system::System::permute_clearing_forces`] | `tests/engine.rs` (intervals 1, 8, 32, never) | 1.066 (1.065–1.066) | 1.059 (1.001–1.117) |
+//!
+//! All four together: the stage list takes 1.150 (1.112–1.188) of the fast kernel's time at
+//! 1M, 1.083 (1.038–1.186) at 100k and 1.110 (1.061–1.311) at 25k. A fifth, stage 7
+//! folded into the next step's pass within one [`Engine::advance`], measured 0.990
+//! (0.943–1.037) at 1M and 0.964 (0.950–0.979) at 100k without it, did not pay for the
+//! state it carried, and is gone.
 
 mod fast;
 mod stages;

@@ -42,8 +42,6 @@ pub(super) struct Fast {
     watch: BreakWatch,
     /// Builds between renewals of the storage order; `None`: never renewed.
     renew_every: Option<NonZeroU64>,
-    /// Builds this kernel has made.
-    builds: u64,
     pub(super) times: StageTimes,
 }
 
@@ -52,16 +50,15 @@ impl Fast {
         Fast {
             watch: BreakWatch::default(),
             renew_every,
-            builds: 0,
             times: StageTimes::default(),
         }
     }
 
-    /// True when the next build moves the particles to its cell order: the first, and
-    /// every `renew_every`-th after it.
-    fn renews_next(&self) -> bool {
+    /// True when the next build, after `builds` builds of the neighbour list, moves the
+    /// particles to its cell order: the first, and every `renew_every`-th after it.
+    fn renews_next(&self, builds: u64) -> bool {
         self.renew_every
-            .is_some_and(|k| self.builds.is_multiple_of(k.get()))
+            .is_some_and(|k| builds.is_multiple_of(k.get()))
     }
 }
 
@@ -179,14 +176,13 @@ impl Engine {
     /// the forces cleared instead of moved, as they are recomputed next; the others are
     /// the stage list's build.
     pub(super) fn rebuild_fast(&mut self, fast: &mut Fast, at: Option<&[Vector3<f64>]>) {
-        if fast.renews_next() {
+        if fast.renews_next(self.nl.builds) {
             let x = at.unwrap_or(&self.sys.pos);
             let order = self.nl.build(x, &self.sys.id);
             self.sys.permute_clearing_forces(order, &mut self.moving);
         } else {
             self.build_list(at);
         }
-        fast.builds += 1;
         if at.is_some() {
             self.nl.forget_drift();
         }
